@@ -1,0 +1,81 @@
+//! Plain world types: points, discs and poses, SI units, world frame.
+
+use serde::{Deserialize, Serialize};
+
+/// A point in the world frame (m).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Point2 {
+    /// x (m).
+    pub x: f64,
+    /// y (m).
+    pub y: f64,
+}
+
+impl Point2 {
+    /// A point from its coordinates.
+    pub const fn new(x: f64, y: f64) -> Self {
+        Self { x, y }
+    }
+
+    /// Euclidean distance to `other` (m).
+    pub fn dist(self, other: Point2) -> f64 {
+        (self.x - other.x).hypot(self.y - other.y)
+    }
+}
+
+/// A circular obstacle: centre and radius (m).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Disc {
+    /// Centre x (m).
+    pub x: f64,
+    /// Centre y (m).
+    pub y: f64,
+    /// Radius (m), > 0.
+    pub r: f64,
+}
+
+impl Disc {
+    /// A disc from its centre and radius.
+    pub const fn new(x: f64, y: f64, r: f64) -> Self {
+        Self { x, y, r }
+    }
+
+    /// The centre as a point.
+    pub const fn centre(&self) -> Point2 {
+        Point2 { x: self.x, y: self.y }
+    }
+
+    /// The same disc with its radius grown by `by` (m).
+    pub fn inflated(&self, by: f64) -> Disc {
+        Disc { r: self.r + by, ..*self }
+    }
+
+    /// True when `p` lies strictly inside the disc.
+    pub fn contains(&self, p: Point2) -> bool {
+        self.centre().dist(p) < self.r
+    }
+}
+
+/// A planar pose: position (m) and heading (rad, world frame, counter-clockwise from +x).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Pose2 {
+    /// x (m).
+    pub x: f64,
+    /// y (m).
+    pub y: f64,
+    /// Heading (rad).
+    pub theta: f64,
+}
+
+impl Pose2 {
+    /// A pose from its parts.
+    pub const fn new(x: f64, y: f64, theta: f64) -> Self {
+        Self { x, y, theta }
+    }
+
+    /// The position part.
+    pub const fn position(&self) -> Point2 {
+        Point2 { x: self.x, y: self.y }
+    }
+}

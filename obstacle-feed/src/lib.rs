@@ -1,0 +1,1 @@
+//! Seeded obstacle motion (SPEC §6).

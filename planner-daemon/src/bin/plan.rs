@@ -1,0 +1,2 @@
+//! `plan`: plan one path on a scenario.
+fn main() {}

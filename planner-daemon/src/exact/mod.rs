@@ -1,0 +1,1 @@
+//! Exact shortest path for a point among discs.

@@ -1,0 +1,1 @@
+//! The paper's path model (eq 29-32).

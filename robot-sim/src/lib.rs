@@ -1,0 +1,1 @@
+//! Differential wheeled mobile robot (DWMR): kinematics, odometry, path follower.

@@ -1,0 +1,1 @@
+//! System harness shared by the end-to-end tests and the launch/soak/montecarlo tools.
