@@ -1,0 +1,402 @@
+//! The pure planner: one call plans one path on a world snapshot, warm-starting from the
+//! previous call.
+//!
+//! Two variants of every algorithm (the daemon and `plan` use the hybrid HHO-AVOA):
+//! - [`Variant::Paper`]: the optimizer exactly as published, uniform random initial population
+//!   (or, with warm start, the previous population). The Monte Carlo study compares these.
+//! - [`Variant::Refined`]: the same optimizer plus what a real-time planner needs, each a named,
+//!   switchable option of [`RefinedOptions`]: agents seeded from the exact shortest path's routes
+//!   (fitted to handling points), the straight line, the previous best, a small safety margin,
+//!   and a local refinement of the best agent at the end of the budget.
+//!
+//! The planner holds the optimizer, the exact solver, the RNG and the last population; it never
+//! logs and never touches IPC. Only time budgets read the clock (through the optimizer driver and
+//! one `Instant` that splits the budget between the swarm and the local refinement).
+
+use std::fmt;
+use std::str::FromStr;
+use std::time::{Duration, Instant};
+
+use ipc_types::{Disc, Point2};
+use rand::SeedableRng;
+
+use crate::exact::ExactSolver;
+use crate::optim::local::{LocalScratch, refine};
+use crate::optim::{Algorithm, Budget, ConvergencePoint, Init, Optimizer, Rng, build, minimize};
+use crate::path::{PathError, PathEval, PathParams, PathProblem};
+
+/// Which flavour of the optimizer runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Variant {
+    /// The optimizer exactly as its paper (and SPEC §4) describes it.
+    Paper,
+    /// The optimizer plus seeding from exact routes, local refinement and a safety margin.
+    #[default]
+    Refined,
+}
+
+impl Variant {
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::Paper => "paper",
+            Variant::Refined => "refined",
+        }
+    }
+}
+
+impl fmt::Display for Variant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Variant {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "paper" => Ok(Variant::Paper),
+            "refined" => Ok(Variant::Refined),
+            other => Err(format!("unknown variant '{other}' (expected paper or refined)")),
+        }
+    }
+}
+
+/// The additions of the refined variant; each can be switched off.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RefinedOptions {
+    /// Seed agents with the exact shortest path (tangent graph) and its alternative routes,
+    /// fitted to the handling points by least squares. Buys: the swarm starts in the right
+    /// homotopy class next to the optimum instead of searching for it.
+    pub seed_exact_routes: bool,
+    /// How many alternative routes (distinct homotopy classes) to seed from.
+    pub routes: usize,
+    /// Extra inflations (m) of the obstacles for which each route is recomputed and fitted:
+    /// a fitted spline cuts the corners of its route, so slightly inflated routes give
+    /// collision-free seeds.
+    pub route_margins: Vec<f64>,
+    /// Seed one agent with the straight line (Yarpiz's first agent).
+    pub seed_straight_line: bool,
+    /// Polish the best agent with a local search at the end of the budget. Buys: the last
+    /// fraction of a percent of length that a swarm reaches slowly.
+    pub local_refine: bool,
+    /// Share of the budget left for the local refinement (0..1).
+    pub refine_share: f64,
+    /// Extra margin (m) added to the obstacles while optimising (not when reporting), so that
+    /// a spline that is feasible at its samples also clears the obstacles between samples.
+    pub safety_margin: f64,
+}
+
+impl Default for RefinedOptions {
+    fn default() -> Self {
+        Self {
+            seed_exact_routes: true,
+            routes: 3,
+            route_margins: vec![0.0, 0.05, 0.15],
+            seed_straight_line: true,
+            local_refine: true,
+            refine_share: 0.3,
+            safety_margin: 0.005,
+        }
+    }
+}
+
+/// Everything that configures a [`Planner`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerConfig {
+    /// The optimizer.
+    pub algorithm: Algorithm,
+    /// Paper or refined.
+    pub variant: Variant,
+    /// Population size N.
+    pub agents: usize,
+    /// Path model parameters (handles, samples, mu, clearance).
+    pub path: PathParams,
+    /// Bounds [lb, ub] of every handling-point coordinate (m).
+    pub bounds: [f64; 2],
+    /// Start each call from the previous call's final population (SPEC §4 warm start).
+    pub warm_start: bool,
+    /// The refined variant's additions (ignored by the paper variant).
+    pub refined: RefinedOptions,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        Self {
+            algorithm: Algorithm::Hybrid,
+            variant: Variant::Refined,
+            agents: 100,
+            path: PathParams::default(),
+            bounds: [-10.0, 10.0],
+            warm_start: true,
+            refined: RefinedOptions::default(),
+        }
+    }
+}
+
+/// What one planning call sees.
+#[derive(Debug, Clone, Copy)]
+pub struct World<'a> {
+    /// Where the path starts (the robot's position).
+    pub start: Point2,
+    /// Where it ends.
+    pub goal: Point2,
+    /// The obstacles, not inflated (the planner adds the clearance).
+    pub obstacles: &'a [Disc],
+}
+
+/// The result of one planning call.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The decision vector `[x1..xn, y1..yn]`.
+    pub z: Vec<f64>,
+    /// Its evaluation against the world (with the configured clearance, without the safety margin).
+    pub eval: PathEval,
+    /// The sampled path, start to goal.
+    pub waypoints: Vec<Point2>,
+    /// Length of the exact shortest path among the inflated obstacles, when it exists.
+    pub exact_length: Option<f64>,
+    /// Objective evaluations (swarm + refinement).
+    pub evals: u64,
+    /// Swarm iterations.
+    pub iterations: usize,
+    /// Wall time of the whole call.
+    pub elapsed: Duration,
+    /// `(elapsed_ms, evals, best_cost)` once per iteration, plus the refinement's end point.
+    pub convergence: Vec<ConvergencePoint>,
+}
+
+/// Why a planning call could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// The configuration is invalid.
+    #[error("invalid planner configuration: {0}")]
+    Config(String),
+    /// The world cannot be turned into a path problem.
+    #[error(transparent)]
+    Path(#[from] PathError),
+}
+
+/// A stateful planner: optimizer, exact solver, RNG and the last population for warm start.
+pub struct Planner {
+    cfg: PlannerConfig,
+    optimizer: Box<dyn Optimizer>,
+    exact: ExactSolver,
+    rng: Rng,
+    scratch: LocalScratch,
+    last_population: Option<Vec<Vec<f64>>>,
+}
+
+impl Planner {
+    /// A planner for `cfg`, drawing every random number from `seed`.
+    pub fn new(cfg: PlannerConfig, seed: u64) -> Result<Self, PlanError> {
+        if cfg.agents < 4 {
+            return Err(PlanError::Config(format!(
+                "agents must be at least 4, got {}",
+                cfg.agents
+            )));
+        }
+        let r = &cfg.refined;
+        if !(0.0..1.0).contains(&r.refine_share) {
+            return Err(PlanError::Config(format!(
+                "refine_share must be in [0, 1), got {}",
+                r.refine_share
+            )));
+        }
+        if !(r.safety_margin.is_finite() && r.safety_margin >= 0.0)
+            || r.route_margins.iter().any(|m| !(m.is_finite() && *m >= 0.0))
+        {
+            return Err(PlanError::Config(
+                "margins must be finite and non-negative".into(),
+            ));
+        }
+        let dim = 2 * cfg.path.handles;
+        Ok(Self {
+            optimizer: build(cfg.algorithm),
+            exact: ExactSolver::default(),
+            rng: Rng::seed_from_u64(seed),
+            scratch: LocalScratch::new(dim),
+            last_population: None,
+            cfg,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &PlannerConfig {
+        &self.cfg
+    }
+
+    /// Forget the previous population (the next call starts cold).
+    pub fn reset(&mut self) {
+        self.last_population = None;
+    }
+
+    /// Plan one path on `world` within `budget`.
+    pub fn plan(&mut self, world: &World<'_>, budget: Budget) -> Result<Plan, PlanError> {
+        let t0 = Instant::now();
+        let refined = self.cfg.variant == Variant::Refined;
+        let report = PathProblem::new(
+            world.start,
+            world.goal,
+            world.obstacles,
+            self.cfg.bounds,
+            self.cfg.path.clone(),
+        )?;
+        let problem = if refined && self.cfg.refined.safety_margin > 0.0 {
+            let mut p = self.cfg.path.clone();
+            p.clearance += self.cfg.refined.safety_margin;
+            PathProblem::new(world.start, world.goal, world.obstacles, self.cfg.bounds, p)?
+        } else {
+            report.clone()
+        };
+
+        let inflated: Vec<Disc> = world
+            .obstacles
+            .iter()
+            .map(|d| d.inflated(self.cfg.path.clearance))
+            .collect();
+        let exact_length = match self.exact.solve(world.start, world.goal, &inflated) {
+            Ok(Some(sp)) => Some(sp.length),
+            Ok(None) | Err(_) => None,
+        };
+
+        let seeds = self.seeds(world, &problem, &inflated);
+        let init = if seeds.is_empty() {
+            Init::Uniform
+        } else {
+            Init::Population(&seeds)
+        };
+
+        let local = refined && self.cfg.refined.local_refine;
+        let share = if local {
+            self.cfg.refined.refine_share
+        } else {
+            0.0
+        };
+        let swarm_budget = split_budget(budget, 1.0 - share);
+        let outcome = minimize(
+            self.optimizer.as_mut(),
+            &problem,
+            init,
+            self.cfg.agents,
+            swarm_budget,
+            &mut self.rng,
+        );
+
+        let mut z = outcome.best_x.clone();
+        let mut fz = outcome.best_f;
+        let mut evals = outcome.evals;
+        let mut convergence = outcome.convergence;
+        if local {
+            let cap = refine_evals(budget, &outcome.elapsed, outcome.evals, t0.elapsed());
+            if cap > 0 {
+                evals += refine(&problem, &mut z, &mut fz, cap, &mut self.scratch);
+                convergence.push(ConvergencePoint {
+                    elapsed_ms: t0.elapsed().as_secs_f64() * 1e3,
+                    evals,
+                    best: fz,
+                });
+            }
+        }
+
+        if self.cfg.warm_start {
+            let mut population = outcome.population;
+            if let Some(first) = population.first_mut() {
+                first.clone_from(&z);
+            }
+            self.last_population = Some(population);
+        }
+
+        let eval = report.evaluate(&z);
+        let mut waypoints = Vec::with_capacity(self.cfg.path.samples);
+        report.samples_into(&z, &mut waypoints);
+        Ok(Plan {
+            z,
+            eval,
+            waypoints,
+            exact_length,
+            evals,
+            iterations: outcome.iterations,
+            elapsed: t0.elapsed(),
+            convergence,
+        })
+    }
+
+    /// The agents given to the optimizer before the uniform ones: previous best first, then
+    /// (refined) the fitted exact routes and the straight line, then the rest of the previous
+    /// population.
+    fn seeds(&mut self, world: &World<'_>, problem: &PathProblem, inflated: &[Disc]) -> Vec<Vec<f64>> {
+        let n = self.cfg.agents;
+        let previous = if self.cfg.warm_start {
+            self.last_population.take().unwrap_or_default()
+        } else {
+            Vec::new()
+        };
+        let mut seeds: Vec<Vec<f64>> = Vec::with_capacity(n);
+        let mut rest = previous.into_iter();
+        if let Some(best) = rest.next() {
+            seeds.push(best);
+        }
+        if self.cfg.variant == Variant::Refined {
+            let opts = self.cfg.refined.clone();
+            if opts.seed_exact_routes {
+                for &margin in &opts.route_margins {
+                    let grown: Vec<Disc> = inflated.iter().map(|d| d.inflated(margin)).collect();
+                    if let Ok(routes) =
+                        self.exact
+                            .alternatives(world.start, world.goal, &grown, opts.routes)
+                    {
+                        for route in routes {
+                            if seeds.len() < n {
+                                seeds.push(problem.fit(&route.resample(problem.params().samples)));
+                            }
+                        }
+                    }
+                }
+            }
+            if opts.seed_straight_line && seeds.len() < n {
+                seeds.push(problem.straight_line());
+            }
+        }
+        seeds.extend(rest.take(n.saturating_sub(seeds.len())));
+        seeds
+    }
+}
+
+/// The swarm's part of `budget`.
+fn split_budget(budget: Budget, share: f64) -> Budget {
+    match budget {
+        Budget::Iterations(t) => Budget::Iterations(t),
+        Budget::Evaluations(e) => Budget::Evaluations(((e as f64) * share).round().max(1.0) as u64),
+        Budget::Time(d) => Budget::Time(d.mul_f64(share)),
+    }
+}
+
+/// How many evaluations the local refinement may spend after the swarm used `swarm_evals`
+/// in `swarm_elapsed`, with `spent` of the call's time gone.
+fn refine_evals(budget: Budget, swarm_elapsed: &Duration, swarm_evals: u64, spent: Duration) -> u64 {
+    /// Fixed refinement effort when the budget counts iterations.
+    const ITERATION_BUDGET_REFINE_EVALS: u64 = 2_000;
+    match budget {
+        Budget::Iterations(_) => ITERATION_BUDGET_REFINE_EVALS,
+        Budget::Evaluations(e) => e.saturating_sub(swarm_evals),
+        Budget::Time(d) => {
+            let left = d.saturating_sub(spent).as_secs_f64();
+            let per_eval = swarm_elapsed.as_secs_f64() / swarm_evals.max(1) as f64;
+            if per_eval <= 0.0 {
+                0
+            } else {
+                (left / per_eval * 0.9) as u64
+            }
+        }
+    }
+}
+
+impl fmt::Debug for Planner {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Planner")
+            .field("cfg", &self.cfg)
+            .field("warm", &self.last_population.is_some())
+            .finish()
+    }
+}
