@@ -1,1 +1,8 @@
 //! Differential wheeled mobile robot (DWMR): kinematics, odometry, path follower.
+//!
+//! Everything in this library is pure: time steps are passed in, randomness comes from
+//! seeds, and nothing logs or touches IPC. The daemon's node module owns clock and ports.
+
+pub mod kinematics;
+
+pub use kinematics::{DiffDrive, DiffDriveError, Twist, WheelSpeeds};
