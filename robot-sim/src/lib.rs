@@ -4,5 +4,7 @@
 //! seeds, and nothing logs or touches IPC. The daemon's node module owns clock and ports.
 
 pub mod kinematics;
+pub mod odometry;
 
 pub use kinematics::{DiffDrive, DiffDriveError, Twist, WheelSpeeds};
+pub use odometry::{EncoderError, EncoderNoise, Encoders, Odometry, OdometryError, WheelTicks};
