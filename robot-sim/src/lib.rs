@@ -3,8 +3,10 @@
 //! Everything in this library is pure: time steps are passed in, randomness comes from
 //! seeds, and nothing logs or touches IPC. The daemon's node module owns clock and ports.
 
+pub mod follower;
 pub mod kinematics;
 pub mod odometry;
 
+pub use follower::{Command, Follower, FollowerError, FollowerParams};
 pub use kinematics::{DiffDrive, DiffDriveError, Twist, WheelSpeeds};
 pub use odometry::{EncoderError, EncoderNoise, Encoders, Odometry, OdometryError, WheelTicks};
