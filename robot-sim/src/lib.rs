@@ -1,12 +1,14 @@
-//! Differential wheeled mobile robot (DWMR): kinematics, odometry, path follower.
+//! Differential wheeled mobile robot (DWMR): kinematics, odometry, path follower, collisions.
 //!
 //! Everything in this library is pure: time steps are passed in, randomness comes from
 //! seeds, and nothing logs or touches IPC. The daemon's node module owns clock and ports.
 
+pub mod collision;
 pub mod follower;
 pub mod kinematics;
 pub mod odometry;
 
+pub use collision::{CollisionCounter, CollisionError, clearance};
 pub use follower::{Command, Follower, FollowerError, FollowerParams};
 pub use kinematics::{DiffDrive, DiffDriveError, Twist, WheelSpeeds};
 pub use odometry::{EncoderError, EncoderNoise, Encoders, Odometry, OdometryError, WheelTicks};

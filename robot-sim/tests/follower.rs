@@ -33,7 +33,8 @@ fn distance_to_path(p: Point2, path: &[Point2]) -> f64 {
 /// Drives until reached (or `max_steps`), checking the limits and monotone progress.
 fn drive(path: &[Point2], start: Pose2, max_steps: usize) -> Outcome {
     let robot = DiffDrive::default();
-    let mut sut = Follower::new(FollowerParams::default(), robot).unwrap();
+    let mut sut =
+        Follower::new(FollowerParams::default(), robot).expect("default params are valid");
     let (mut pose, mut progress, mut max_cross_track) = (start, 0, 0.0_f64);
     for steps in 0..max_steps {
         let c = sut.command(pose, path, DT);

@@ -22,10 +22,10 @@ struct Run {
 }
 
 fn run(noise: EncoderNoise, seed: u64, steps: usize) -> Run {
-    let drive = DiffDrive::new(0.05, 0.3).unwrap();
+    let drive = DiffDrive::new(0.05, 0.3).expect("valid drive");
     let start = Pose2::new(1.0, -1.0, 0.5);
-    let mut encoders = Encoders::new(TICKS, noise, seed).unwrap();
-    let mut odometry = Odometry::new(drive, TICKS, start).unwrap();
+    let mut encoders = Encoders::new(TICKS, noise, seed).expect("valid encoders");
+    let mut odometry = Odometry::new(drive, TICKS, start).expect("valid odometry");
     let (mut truth, mut estimate) = (vec![start], vec![start]);
     let mut pose = start;
     for k in 0..steps {
