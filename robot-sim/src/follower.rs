@@ -364,6 +364,18 @@ mod tests {
     }
 
     #[test]
+    fn non_finite_path_points_give_a_bounded_command() {
+        let mut sut = sut();
+        let path = [
+            Point2::new(0.0, 0.0),
+            Point2::new(f64::NAN, 1.0),
+            Point2::new(2.0, 0.0),
+        ];
+        let c = sut.command(Pose2::default(), &path, 0.05);
+        assert!(c.v.is_finite() && c.w.is_finite() && c.v >= 0.0 && c.v <= 0.5 && c.w.abs() <= 3.0);
+    }
+
+    #[test]
     fn large_heading_error_turns_in_place_towards_the_target() {
         let mut sut = sut();
         let path = [Point2::new(0.0, 0.0), Point2::new(0.0, 2.0)];

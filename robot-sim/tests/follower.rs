@@ -114,3 +114,52 @@ fn follower_joins_a_path_from_off_track() {
     assert!(o.reached);
     assert!(o.max_cross_track <= 0.6 + 1e-9, "{}", o.max_cross_track);
 }
+
+/// The loop the simulator daemon runs: follow on the odometry estimate, judge on the truth.
+fn closed_loop(
+    path: &[Point2],
+    discs: &[ipc_types::Disc],
+) -> (bool, Pose2, robot_sim::CollisionCounter) {
+    use robot_sim::{CollisionCounter, EncoderNoise, Encoders, Odometry};
+    let robot = DiffDrive::default();
+    let mut sut =
+        Follower::new(FollowerParams::default(), robot).expect("default params are valid");
+    let start = Pose2::new(path[0].x, path[0].y, 0.0);
+    let mut encoders = Encoders::new(1024, EncoderNoise::default(), 0).expect("valid encoders");
+    let mut odometry = Odometry::new(robot, 1024, start).expect("valid odometry");
+    let mut counter = CollisionCounter::new(0.2).expect("valid radius");
+    let mut truth = start;
+    for _ in 0..2000 {
+        let c = sut.command(odometry.pose(), path, DT);
+        if c.reached {
+            return (true, truth, counter);
+        }
+        let wheels = robot.wheel_speeds(robot_sim::Twist { v: c.v, w: c.w });
+        truth = robot.step(truth, c.v, c.w, DT);
+        counter.update(truth, discs);
+        odometry.update(encoders.measure(wheels.right * DT, wheels.left * DT), DT);
+    }
+    (false, truth, counter)
+}
+
+#[test]
+fn follower_on_odometry_reaches_goal_and_collisions_are_judged_on_truth() {
+    let discs = [ipc_types::Disc::new(2.5, 1.0, 0.5)];
+    let clear = [Point2::new(0.0, 0.0), Point2::new(5.0, 0.0)];
+    let (reached, truth, counter) = closed_loop(&clear, &discs);
+    assert!(
+        reached && truth.position().dist(clear[1]) < 0.06,
+        "{truth:?}"
+    );
+    assert_eq!(counter.collisions(), 0);
+    assert!(
+        (counter.min_clearance() - 0.3).abs() < 0.01,
+        "{}",
+        counter.min_clearance()
+    );
+    let through = [Point2::new(0.0, 1.0), Point2::new(5.0, 1.0)];
+    let (reached, _, counter) = closed_loop(&through, &discs);
+    assert!(reached);
+    assert_eq!(counter.collisions(), 1);
+    assert!(counter.min_clearance() < -0.6);
+}
