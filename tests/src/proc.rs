@@ -1,0 +1,235 @@
+//! Child processes under a guard: spawned with captured output, waited for with bounds,
+//! always reaped (SIGTERM, then SIGKILL) when dropped.
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::{Arc, Condvar, Mutex, Once};
+use std::thread;
+use std::time::{Duration, Instant};
+
+/// The three daemons and the package each lives in.
+pub const DAEMONS: [(&str, &str); 3] = [
+    ("obstacle-feed", "obstacle-feed"),
+    ("planner-daemon", "planner-daemon"),
+    ("robot-sim", "robot-sim"),
+];
+
+/// The folder of the running executable's profile (`target/<profile>`).
+pub fn profile_dir() -> PathBuf {
+    let exe = std::env::current_exe().unwrap_or_default();
+    let mut dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
+    if dir.ends_with("deps") {
+        dir.pop();
+    }
+    dir
+}
+
+static BUILD: Once = Once::new();
+
+/// Path of the workspace binary `name` in the running profile, building the three daemons
+/// once with cargo when one is missing.
+pub fn bin(name: &str) -> PathBuf {
+    let dir = profile_dir();
+    BUILD.call_once(|| {
+        if DAEMONS.iter().any(|(b, _)| !dir.join(b).exists()) {
+            build_daemons(&dir);
+        }
+    });
+    dir.join(name)
+}
+
+/// Rebuilds the daemons with the running profile when running under cargo (`cargo run`
+/// sets `CARGO`), so `launch` never starts stale binaries. A no-op when they are fresh.
+pub fn refresh_daemons() {
+    BUILD.call_once(|| build_daemons(&profile_dir()));
+}
+
+fn build_daemons(dir: &Path) {
+    let Some(cargo) = std::env::var_os("CARGO") else {
+        return;
+    };
+    let mut cmd = Command::new(cargo);
+    cmd.args(["build", "--quiet", "--bins"]);
+    if dir.ends_with("release") {
+        cmd.arg("--release");
+    }
+    for (_, pkg) in DAEMONS {
+        cmd.args(["-p", pkg]);
+    }
+    let _ = cmd.status();
+}
+
+/// Captured output lines of a child, shared with the reader threads.
+#[derive(Default)]
+struct Lines {
+    lines: Mutex<Vec<String>>,
+    changed: Condvar,
+}
+
+/// A child process that is terminated and reaped when dropped.
+pub struct Proc {
+    name: String,
+    child: Child,
+    lines: Arc<Lines>,
+    status: Option<ExitStatus>,
+}
+
+impl Proc {
+    /// Spawns `cmd` with stdout and stderr captured (and echoed to our stderr when `echo`).
+    pub fn spawn(name: &str, mut cmd: Command, echo: bool) -> std::io::Result<Proc> {
+        cmd.stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped());
+        let mut child = cmd.spawn()?;
+        let lines = Arc::new(Lines::default());
+        let out = child.stdout.take().map(|s| Box::new(s) as Box<dyn Read + Send>);
+        let err = child.stderr.take().map(|s| Box::new(s) as Box<dyn Read + Send>);
+        for stream in [out, err].into_iter().flatten() {
+            let lines = Arc::clone(&lines);
+            let tag = name.to_string();
+            thread::spawn(move || {
+                for line in BufReader::new(stream).lines().map_while(Result::ok) {
+                    if echo {
+                        eprintln!("[{tag}] {line}");
+                    }
+                    let mut v = lines.lines.lock().unwrap_or_else(|e| e.into_inner());
+                    v.push(line);
+                    lines.changed.notify_all();
+                }
+            });
+        }
+        Ok(Proc {
+            name: name.to_string(),
+            child,
+            lines,
+            status: None,
+        })
+    }
+
+    /// The name given at spawn.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The process id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// Everything the child printed so far.
+    pub fn output(&self) -> Vec<String> {
+        self.lines
+            .lines
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone()
+    }
+
+    /// Waits until a line containing `needle` appears, at most `timeout`.
+    pub fn wait_for_line(&self, needle: &str, timeout: Duration) -> bool {
+        let deadline = Instant::now() + timeout;
+        let mut guard = self.lines.lines.lock().unwrap_or_else(|e| e.into_inner());
+        loop {
+            if guard.iter().any(|l| l.contains(needle)) {
+                return true;
+            }
+            let now = Instant::now();
+            if now >= deadline {
+                return false;
+            }
+            guard = match self.lines.changed.wait_timeout(guard, deadline - now) {
+                Ok((g, _)) => g,
+                Err(e) => e.into_inner().0,
+            };
+        }
+    }
+
+    /// The exit status if the child has exited (reaping it).
+    pub fn try_status(&mut self) -> Option<ExitStatus> {
+        if self.status.is_none() {
+            self.status = self.child.try_wait().ok().flatten();
+        }
+        self.status
+    }
+
+    /// Sends `signal` (e.g. `libc::SIGTERM`) to the child.
+    pub fn signal(&self, signal: i32) {
+        if self.status.is_none() {
+            signal_pid(self.child.id(), signal);
+        }
+    }
+
+    /// Waits for the child to exit, at most `timeout`.
+    pub fn wait_timeout(&mut self, timeout: Duration) -> Option<ExitStatus> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            if let Some(s) = self.try_status() {
+                return Some(s);
+            }
+            if Instant::now() >= deadline {
+                return None;
+            }
+            thread::sleep(Duration::from_millis(5));
+        }
+    }
+
+    /// SIGTERM, wait up to `timeout`, then SIGKILL; returns how it exited.
+    pub fn terminate(&mut self, timeout: Duration) -> ExitStatus {
+        if let Some(s) = self.try_status() {
+            return s;
+        }
+        self.signal(libc::SIGTERM);
+        if let Some(s) = self.wait_timeout(timeout) {
+            return s;
+        }
+        let _ = self.child.kill();
+        let s = self.child.wait().unwrap_or_else(|_| killed_status());
+        self.status = Some(s);
+        s
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        self.terminate(Duration::from_secs(3));
+    }
+}
+
+/// Sends `signal` to `pid`.
+pub fn signal_pid(pid: u32, signal: i32) {
+    let Ok(pid) = libc::pid_t::try_from(pid) else {
+        return;
+    };
+    #[allow(unsafe_code)]
+    // SAFETY: kill(2) has no memory-safety preconditions; a stale pid at worst signals nothing.
+    unsafe {
+        libc::kill(pid, signal);
+    }
+}
+
+fn killed_status() -> ExitStatus {
+    use std::os::unix::process::ExitStatusExt;
+    ExitStatus::from_raw(libc::SIGKILL)
+}
+
+/// A describable exit: "exit 0", "exit 3", "killed by signal 9".
+pub fn describe(status: ExitStatus) -> String {
+    use std::os::unix::process::ExitStatusExt;
+    match (status.code(), status.signal()) {
+        (Some(c), _) => format!("exit {c}"),
+        (None, Some(s)) => format!("killed by signal {s}"),
+        _ => "unknown exit".into(),
+    }
+}
+
+/// A process-unique iceoryx2 prefix / namespace suffix: `<tag>_<pid>_<counter>`.
+pub fn unique_name(tag: &str) -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static N: AtomicU64 = AtomicU64::new(0);
+    format!(
+        "{tag}_{}_{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    )
+}
