@@ -1,1 +1,4 @@
 //! System harness shared by the end-to-end tests and the launch/soak/montecarlo tools.
+
+pub mod plots;
+pub mod stats;
