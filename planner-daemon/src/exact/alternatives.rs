@@ -1,0 +1,151 @@
+//! Locally shortest routes in different homotopy classes.
+//!
+//! Method (a best-first search over "walls", in the spirit of Lawler/Yen): the first route
+//! is the shortest path. Popping a route `P` found under a set of walls, for every disc `i`
+//! that `P` touches (and that has no wall yet) we solve again with one more wall: the
+//! half-line that leaves disc `i` radially at the middle of `P`'s contact with it. `P`
+//! crosses that wall, so every new route passes disc `i` on the other side (it has another
+//! winding about disc `i`: another homotopy class). A wall adds no convex corner to the
+//! free space, so each new route only bends on disc boundaries: it is a locally shortest,
+//! collision-free route of the real scene. Routes pop in non-decreasing length (more walls,
+//! never shorter), and a route is kept only when its winding angle about some disc centre
+//! differs by more than pi from that of every route kept before (a different class).
+//! The number of solves is capped at [`SOLVES_PER_ROUTE`] times `k`.
+
+use std::f64::consts::PI;
+
+use ipc_types::{Disc, Point2};
+
+use super::geom::{Wall, angle_of, norm_angle};
+use super::path::{Piece, ShortestPath};
+use super::{ExactError, ExactSolver, validate};
+
+/// Most graph solves per requested route.
+pub const SOLVES_PER_ROUTE: usize = 6;
+
+/// A route found under a set of walls, waiting to be kept and expanded.
+struct Candidate {
+    path: ShortestPath,
+    walls: Vec<Wall>,
+    touched: Vec<(usize, f64)>,
+}
+
+impl ExactSolver {
+    /// Up to `k` locally shortest collision-free routes from `start` to `goal` in different
+    /// homotopy classes, sorted by length, the first being the shortest path (see the
+    /// module documentation for the method). Empty when no path exists.
+    pub fn alternatives(
+        &mut self,
+        start: Point2,
+        goal: Point2,
+        discs: &[Disc],
+        k: usize,
+    ) -> Result<Vec<ShortestPath>, ExactError> {
+        validate(start, goal, discs)?;
+        let mut kept: Vec<ShortestPath> = Vec::new();
+        let mut windings: Vec<Vec<f64>> = Vec::new();
+        if k == 0 {
+            return Ok(kept);
+        }
+        let mut open: Vec<Candidate> = Vec::new();
+        let mut solves = 1;
+        if let Some(c) = self.solve_walls(start, goal, discs, Vec::new()) {
+            open.push(c);
+        }
+        while kept.len() < k && !open.is_empty() {
+            let best = (0..open.len())
+                .min_by(|&a, &b| open[a].path.length.total_cmp(&open[b].path.length))
+                .unwrap_or(0);
+            let cand = open.swap_remove(best);
+            let w = winding(&cand.path, discs);
+            let new_class = windings
+                .iter()
+                .all(|o| o.iter().zip(&w).any(|(x, y)| (x - y).abs() > PI));
+            if !new_class {
+                continue;
+            }
+            if kept.len() + 1 < k {
+                for &(disc, angle) in &cand.touched {
+                    if solves >= SOLVES_PER_ROUTE * k || cand.walls.iter().any(|w| w.disc == disc) {
+                        continue;
+                    }
+                    let mut walls = cand.walls.clone();
+                    walls.push(radial_wall(&discs[disc], disc, angle));
+                    solves += 1;
+                    if let Some(c) = self.solve_walls(start, goal, discs, walls) {
+                        open.push(c);
+                    }
+                }
+            }
+            kept.push(cand.path);
+            windings.push(w);
+        }
+        self.walls.clear();
+        kept.sort_by(|a, b| a.length.total_cmp(&b.length));
+        Ok(kept)
+    }
+
+    fn solve_walls(
+        &mut self,
+        start: Point2,
+        goal: Point2,
+        discs: &[Disc],
+        walls: Vec<Wall>,
+    ) -> Option<Candidate> {
+        self.walls = walls;
+        let path = self.run(start, goal, discs)?;
+        let walls = std::mem::take(&mut self.walls);
+        Some(Candidate {
+            path,
+            walls,
+            touched: self.touched.clone(),
+        })
+    }
+}
+
+/// The half-line leaving `disc` radially at polar angle `angle`.
+fn radial_wall(disc: &Disc, index: usize, angle: f64) -> Wall {
+    let angle = norm_angle(angle);
+    let dir = Point2::new(angle.cos(), angle.sin());
+    let origin = Point2::new(disc.x + disc.r * dir.x, disc.y + disc.r * dir.y);
+    Wall {
+        origin,
+        dir,
+        disc: index,
+        angle,
+    }
+}
+
+/// Total signed angle (rad) that `path` turns about the centre of each disc.
+pub(crate) fn winding(path: &ShortestPath, discs: &[Disc]) -> Vec<f64> {
+    let wrap = |a: f64| (a + PI).rem_euclid(2.0 * PI) - PI;
+    discs
+        .iter()
+        .map(|d| {
+            let c = d.centre();
+            let turn = |a: Point2, b: Point2| wrap(angle_of(c, b) - angle_of(c, a));
+            path.pieces
+                .iter()
+                .map(|piece| match *piece {
+                    Piece::Segment { a, b } => turn(a, b),
+                    Piece::Arc {
+                        centre,
+                        radius,
+                        sweep,
+                        ..
+                    } if centre == c && radius == d.r => sweep,
+                    Piece::Arc { .. } => {
+                        // sub-arcs no longer than half the distance to `c` turn < pi about it
+                        let n = (piece.length() / (0.5 * d.r)).ceil().clamp(1.0, 10_000.0) as usize;
+                        let step = piece.length() / n as f64;
+                        (0..n)
+                            .map(|i| {
+                                turn(piece.at(i as f64 * step), piece.at((i + 1) as f64 * step))
+                            })
+                            .sum()
+                    }
+                })
+                .sum()
+        })
+        .collect()
+}
