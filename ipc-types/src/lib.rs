@@ -1,9 +1,43 @@
 //! The replanning system's vocabulary.
 //!
-//! Plain world types shared by every crate ([`world`]), scenario files ([`scenario`]),
-//! and (issue 3) the `#[repr(C)]` iceoryx2 messages and service names.
-#![allow(unsafe_code)] // the ZeroCopySend derive expands to an `unsafe impl`
+//! - [`world`]: plain world types shared by every crate (`Point2`, `Disc`, `Pose2`);
+//! - [`scenario`]: scenario files (SPEC §1) and the Monte Carlo start/goal draw;
+//! - the `#[repr(C)]` iceoryx2 messages, one module per family — [`obstacles`],
+//!   [`robot_state`], [`goal`], [`path`] — each starting with the [`header::Header`]
+//!   `{ seq, stamp_ns }` stamped by [`now_ns`] (`CLOCK_MONOTONIC`), each with a
+//!   `validate(now_ns)` for receivers ([`message`]);
+//! - [`service`]: the service names `replan/<namespace>/<topic>`;
+//! - [`transport`]: the iceoryx2 plumbing the three daemons share (node, `Topic<T>` to
+//!   publish, `Inbox<T>` to receive, event wake-ups).
+//!
+//! The module docs of the message modules are written for C/C++ authors: field order,
+//! offsets, units, sizes and type names, enough to mirror the structs in a header file.
+#![allow(unsafe_code)] // the ZeroCopySend derive expands to an `unsafe impl`; now_ns calls libc
 
+pub mod goal;
+pub mod header;
+pub mod message;
+pub mod obstacles;
+pub mod path;
+pub mod robot_state;
+pub mod scenario;
+pub mod service;
+// pub mod transport;
 pub mod world;
 
+pub use goal::Goal;
+pub use header::{FUTURE_TOLERANCE_NS, Header, SeqEvent, SeqTracker, now_ns};
+pub use message::{CapacityError, Message, MessageError, MessageErrorKind};
+pub use obstacles::{MAX_OBSTACLES, OBSTACLES_DYNAMIC, ObstacleSnapshot, ObstacleWire};
+pub use path::{
+    ALGORITHM_AVOA, ALGORITHM_EXACT, ALGORITHM_GWO, ALGORITHM_HHO, ALGORITHM_HHO_AVOA,
+    ALGORITHM_NONE, ALGORITHM_SCA, ALGORITHM_WOA, MAX_WAYPOINTS, PATH_NO_PATH, PATH_OK,
+    PATH_UNSAFE, PlannedPath, algorithm_code, algorithm_name,
+};
+pub use robot_state::{
+    NO_SEQ, PoseWire, ROBOT_COLLIDING, ROBOT_REACHED, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE,
+    ROBOT_STOPPED_UNSAFE, RobotState,
+};
+pub use scenario::{Dynamics, Scenario, ScenarioError};
+pub use service::{ServiceNameError, service_name, validate_namespace};
 pub use world::{Disc, Point2, Pose2};

@@ -43,12 +43,18 @@ impl Disc {
 
     /// The centre as a point.
     pub const fn centre(&self) -> Point2 {
-        Point2 { x: self.x, y: self.y }
+        Point2 {
+            x: self.x,
+            y: self.y,
+        }
     }
 
     /// The same disc with its radius grown by `by` (m).
     pub fn inflated(&self, by: f64) -> Disc {
-        Disc { r: self.r + by, ..*self }
+        Disc {
+            r: self.r + by,
+            ..*self
+        }
     }
 
     /// True when `p` lies strictly inside the disc.
@@ -76,6 +82,9 @@ impl Pose2 {
 
     /// The position part.
     pub const fn position(&self) -> Point2 {
-        Point2 { x: self.x, y: self.y }
+        Point2 {
+            x: self.x,
+            y: self.y,
+        }
     }
 }

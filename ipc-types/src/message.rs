@@ -1,0 +1,272 @@
+//! What every message type shares: the [`Message`] trait (topic, header, validation) and the
+//! errors a receiver reports, with a small [`MessageErrorKind`] so daemons can count and log
+//! once per kind instead of once per bad sample.
+
+use core::fmt::Debug;
+
+use iceoryx2::prelude::ZeroCopySend;
+
+use crate::header::Header;
+
+/// A message type that travels on one topic of a namespace.
+pub trait Message: Debug + Copy + ZeroCopySend + 'static {
+    /// The topic (last service-name component), e.g. `"obstacles"`.
+    const TOPIC: &'static str;
+
+    /// The header (first field).
+    fn header(&self) -> &Header;
+
+    /// Everything a receiver must reject: counts above capacity, NaN/inf where a finite
+    /// number is required, non-positive radii, unknown codes, stamps later than
+    /// `now_ns` + [`crate::FUTURE_TOLERANCE_NS`]. Sequence regressions are the receiver's
+    /// business ([`crate::SeqTracker`]).
+    fn validate(&self, now_ns: u64) -> Result<(), MessageError>;
+}
+
+/// A slice did not fit the fixed capacity of a message array.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("{what}: {len} entries exceed the capacity of {capacity}")]
+pub struct CapacityError {
+    /// The array that overflowed, e.g. `"waypoints"`.
+    pub what: &'static str,
+    /// The slice length offered.
+    pub len: usize,
+    /// The array capacity.
+    pub capacity: usize,
+}
+
+/// Why a received message (or stream of messages) was rejected.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum MessageError {
+    /// The count field is above the array capacity (only the clamped part is readable).
+    #[error("{field} = {count} exceeds the capacity of {capacity}")]
+    CountAboveCapacity {
+        /// The count field.
+        field: &'static str,
+        /// Its value.
+        count: u32,
+        /// The array capacity.
+        capacity: usize,
+    },
+    /// A number that must be finite (or at least not NaN) is not.
+    #[error("{field}[{index}] = {value} is not finite")]
+    NonFinite {
+        /// The field.
+        field: &'static str,
+        /// Index into the array, 0 for scalars.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A radius is zero or negative.
+    #[error("{field}[{index}] radius {value} is not > 0")]
+    NonPositiveRadius {
+        /// The field.
+        field: &'static str,
+        /// Index of the obstacle.
+        index: usize,
+        /// The radius.
+        value: f64,
+    },
+    /// A quantity that cannot be negative is.
+    #[error("{field} = {value} is negative")]
+    Negative {
+        /// The field.
+        field: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A code or flag word has a value this version does not know.
+    #[error("{field} = {value:#x} is not a known code")]
+    UnknownCode {
+        /// The field.
+        field: &'static str,
+        /// The value.
+        value: u32,
+    },
+    /// A path reported as followable has fewer than two waypoints.
+    #[error("status OK with {count} waypoints (need at least 2)")]
+    TooFewWaypoints {
+        /// The waypoint count.
+        count: u32,
+    },
+    /// A stamp lies in the future of the receiver's clock.
+    #[error("{field} = {stamp_ns} ns is in the future (now {now_ns} ns)")]
+    FutureStamp {
+        /// The stamp field.
+        field: &'static str,
+        /// Its value.
+        stamp_ns: u64,
+        /// The receiver's `now_ns()`.
+        now_ns: u64,
+    },
+    /// The same message (same seq and stamp) was received again.
+    #[error("duplicate message seq {seq}")]
+    Duplicate {
+        /// Its sequence number.
+        seq: u64,
+    },
+    /// The sequence went back without the stamp going forward.
+    #[error("seq {seq} at {stamp_ns} ns after seq {last_seq} at {last_stamp_ns} ns")]
+    SeqRegression {
+        /// The last accepted seq.
+        last_seq: u64,
+        /// The last accepted stamp.
+        last_stamp_ns: u64,
+        /// The rejected seq.
+        seq: u64,
+        /// The rejected stamp.
+        stamp_ns: u64,
+    },
+}
+
+/// The kind of a [`MessageError`], to count and log once per kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MessageErrorKind {
+    /// [`MessageError::CountAboveCapacity`].
+    CountAboveCapacity,
+    /// [`MessageError::NonFinite`].
+    NonFinite,
+    /// [`MessageError::NonPositiveRadius`].
+    NonPositiveRadius,
+    /// [`MessageError::Negative`].
+    Negative,
+    /// [`MessageError::UnknownCode`].
+    UnknownCode,
+    /// [`MessageError::TooFewWaypoints`].
+    TooFewWaypoints,
+    /// [`MessageError::FutureStamp`].
+    FutureStamp,
+    /// [`MessageError::Duplicate`].
+    Duplicate,
+    /// [`MessageError::SeqRegression`].
+    SeqRegression,
+}
+
+impl MessageErrorKind {
+    /// Every kind, in declaration order (index = `kind as usize`), for per-kind counters.
+    pub const ALL: [MessageErrorKind; 9] = [
+        Self::CountAboveCapacity,
+        Self::NonFinite,
+        Self::NonPositiveRadius,
+        Self::Negative,
+        Self::UnknownCode,
+        Self::TooFewWaypoints,
+        Self::FutureStamp,
+        Self::Duplicate,
+        Self::SeqRegression,
+    ];
+
+    /// A short snake_case name for logs and counters.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::CountAboveCapacity => "count_above_capacity",
+            Self::NonFinite => "non_finite",
+            Self::NonPositiveRadius => "non_positive_radius",
+            Self::Negative => "negative",
+            Self::UnknownCode => "unknown_code",
+            Self::TooFewWaypoints => "too_few_waypoints",
+            Self::FutureStamp => "future_stamp",
+            Self::Duplicate => "duplicate",
+            Self::SeqRegression => "seq_regression",
+        }
+    }
+}
+
+impl MessageError {
+    /// The kind of this error.
+    pub const fn kind(&self) -> MessageErrorKind {
+        match self {
+            Self::CountAboveCapacity { .. } => MessageErrorKind::CountAboveCapacity,
+            Self::NonFinite { .. } => MessageErrorKind::NonFinite,
+            Self::NonPositiveRadius { .. } => MessageErrorKind::NonPositiveRadius,
+            Self::Negative { .. } => MessageErrorKind::Negative,
+            Self::UnknownCode { .. } => MessageErrorKind::UnknownCode,
+            Self::TooFewWaypoints { .. } => MessageErrorKind::TooFewWaypoints,
+            Self::FutureStamp { .. } => MessageErrorKind::FutureStamp,
+            Self::Duplicate { .. } => MessageErrorKind::Duplicate,
+            Self::SeqRegression { .. } => MessageErrorKind::SeqRegression,
+        }
+    }
+}
+
+/// `Err(NonFinite)` unless every value is finite.
+pub(crate) fn finite(field: &'static str, values: &[f64]) -> Result<(), MessageError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(MessageError::NonFinite {
+            field,
+            index,
+            value: values[index],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// `Err(NonFinite)` for NaN (infinities allowed, e.g. "no obstacle: clearance +inf").
+pub(crate) fn not_nan(field: &'static str, value: f64) -> Result<(), MessageError> {
+    if value.is_nan() {
+        return Err(MessageError::NonFinite {
+            field,
+            index: 0,
+            value,
+        });
+    }
+    Ok(())
+}
+
+/// `Err(NonFinite)` for NaN, `Err(Negative)` below zero (+inf allowed).
+pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<(), MessageError> {
+    not_nan(field, value)?;
+    if value < 0.0 {
+        return Err(MessageError::Negative { field, value });
+    }
+    Ok(())
+}
+
+/// `Err(CountAboveCapacity)` when `count > capacity`.
+pub(crate) fn count_fits(
+    field: &'static str,
+    count: u32,
+    capacity: usize,
+) -> Result<(), MessageError> {
+    if count as usize > capacity {
+        return Err(MessageError::CountAboveCapacity {
+            field,
+            count,
+            capacity,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kinds_are_indexed_in_declaration_order() {
+        for (i, kind) in MessageErrorKind::ALL.iter().enumerate() {
+            assert_eq!(*kind as usize, i);
+        }
+        let names: std::collections::BTreeSet<_> =
+            MessageErrorKind::ALL.iter().map(|k| k.name()).collect();
+        assert_eq!(names.len(), MessageErrorKind::ALL.len());
+    }
+
+    #[test]
+    fn helpers_reject_what_they_name() {
+        assert_eq!(
+            finite("w", &[1.0, f64::NAN]).unwrap_err().kind(),
+            MessageErrorKind::NonFinite
+        );
+        assert!(matches!(
+            finite("w", &[0.0, 1.0, f64::INFINITY]),
+            Err(MessageError::NonFinite { index: 2, .. })
+        ));
+        assert!(not_nan("c", f64::INFINITY).is_ok());
+        assert!(non_negative("d", -0.1).is_err());
+        assert!(non_negative("d", f64::INFINITY).is_ok());
+        assert!(count_fits("count", 65, 64).is_err());
+        assert!(count_fits("count", 64, 64).is_ok());
+    }
+}

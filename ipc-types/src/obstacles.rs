@@ -1,0 +1,337 @@
+//! `replan/<namespace>/obstacles`: the obstacle feed's current obstacle set.
+//!
+//! Published by `obstacle-feed` every `period_s` (and once at start for a static scenario);
+//! read by the planner (and the simulator, which judges collisions on it).
+//!
+//! Wire layout (`#[repr(C)]`, little-endian x86-64/aarch64, no implicit padding,
+//! type name `"replan::ObstacleSnapshot"`, 1568 bytes, alignment 8):
+//!
+//! | offset | field | C type | unit / meaning |
+//! |---|---|---|---|
+//! | 0 | `header.seq` | `uint64_t` | message counter of this feed, from 0 |
+//! | 8 | `header.stamp_ns` | `uint64_t` | `CLOCK_MONOTONIC` ns when the set was taken |
+//! | 16 | `count` | `uint32_t` | obstacles in use, ≤ 64 (receivers clamp) |
+//! | 20 | `flags` | `uint32_t` | bit 0 [`OBSTACLES_DYNAMIC`]: the obstacles move |
+//! | 24 | `period_s` | `double` | s between updates (0 = static) |
+//! | 32 | `obstacles[64]` | `ObstacleWire` | `{ double x, y, r; }` m, world frame, 24 bytes each |
+//!
+//! ```c
+//! typedef struct { uint64_t seq; uint64_t stamp_ns; } ReplanHeader;           /* "replan::Header" */
+//! typedef struct { double x, y, r; } ReplanObstacleWire;                      /* "replan::ObstacleWire" */
+//! typedef struct {
+//!     ReplanHeader header; uint32_t count; uint32_t flags; double period_s;
+//!     ReplanObstacleWire obstacles[64];
+//! } ReplanObstacleSnapshot;                                                   /* "replan::ObstacleSnapshot" */
+//! ```
+//! A receiver rejects a snapshot whose `count` exceeds 64, any non-finite coordinate or
+//! radius, a radius ≤ 0, a negative or non-finite `period_s`, unknown flag bits, or a stamp in
+//! its future ([`ObstacleSnapshot::validate`]).
+
+use iceoryx2::prelude::*;
+
+use crate::header::{FUTURE_TOLERANCE_NS, Header};
+use crate::message::{self, CapacityError, Message, MessageError};
+use crate::world::Disc;
+
+/// Capacity of [`ObstacleSnapshot::obstacles`].
+pub const MAX_OBSTACLES: usize = 64;
+
+/// [`ObstacleSnapshot::flags`] bit: the obstacles move every `period_s`.
+pub const OBSTACLES_DYNAMIC: u32 = 1 << 0;
+
+/// Every flag bit this version knows.
+pub const OBSTACLES_KNOWN_FLAGS: u32 = OBSTACLES_DYNAMIC;
+
+/// One circular obstacle on the wire: centre and radius (m).
+#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
+#[repr(C)]
+#[type_name("replan::ObstacleWire")]
+pub struct ObstacleWire {
+    /// Centre x (m).
+    pub x: f64,
+    /// Centre y (m).
+    pub y: f64,
+    /// Radius (m), > 0.
+    pub r: f64,
+}
+
+impl From<Disc> for ObstacleWire {
+    fn from(d: Disc) -> Self {
+        Self {
+            x: d.x,
+            y: d.y,
+            r: d.r,
+        }
+    }
+}
+
+impl From<ObstacleWire> for Disc {
+    fn from(o: ObstacleWire) -> Self {
+        Disc::new(o.x, o.y, o.r)
+    }
+}
+
+/// The current obstacle set.
+#[derive(Debug, Clone, Copy, ZeroCopySend)]
+#[repr(C)]
+#[type_name("replan::ObstacleSnapshot")]
+pub struct ObstacleSnapshot {
+    /// Sequence number and stamp.
+    pub header: Header,
+    /// Obstacles in use (clamped to [`MAX_OBSTACLES`] on read).
+    pub count: u32,
+    /// Bit flags, see [`OBSTACLES_DYNAMIC`].
+    pub flags: u32,
+    /// Seconds between updates; 0 for a static set.
+    pub period_s: f64,
+    /// The obstacles; only the first `count` are meaningful.
+    pub obstacles: [ObstacleWire; MAX_OBSTACLES],
+}
+
+const _: () = assert!(core::mem::size_of::<ObstacleSnapshot>() == 1568);
+const _: () = assert!(core::mem::size_of::<ObstacleWire>() == 24);
+
+impl Default for ObstacleSnapshot {
+    fn default() -> Self {
+        Self {
+            header: Header::default(),
+            count: 0,
+            flags: 0,
+            period_s: 0.0,
+            obstacles: [ObstacleWire::default(); MAX_OBSTACLES],
+        }
+    }
+}
+
+impl ObstacleSnapshot {
+    /// A static snapshot of `obstacles` (flags 0, period 0).
+    pub fn from_slice(header: Header, obstacles: &[Disc]) -> Result<Self, CapacityError> {
+        let mut sut = Self {
+            header,
+            ..Self::default()
+        };
+        sut.set_obstacles(obstacles)?;
+        Ok(sut)
+    }
+
+    /// Replaces the obstacles (the rest of the array is zeroed).
+    pub fn set_obstacles(&mut self, obstacles: &[Disc]) -> Result<(), CapacityError> {
+        if obstacles.len() > MAX_OBSTACLES {
+            return Err(CapacityError {
+                what: "obstacles",
+                len: obstacles.len(),
+                capacity: MAX_OBSTACLES,
+            });
+        }
+        self.obstacles = [ObstacleWire::default(); MAX_OBSTACLES];
+        for (slot, d) in self.obstacles.iter_mut().zip(obstacles) {
+            *slot = (*d).into();
+        }
+        self.count = obstacles.len() as u32;
+        Ok(())
+    }
+
+    /// Marks the set as moving every `period_s` seconds.
+    pub fn with_period(mut self, period_s: f64) -> Self {
+        self.period_s = period_s;
+        self.flags |= OBSTACLES_DYNAMIC;
+        self
+    }
+
+    /// The obstacles in use; a corrupted `count` is clamped to [`MAX_OBSTACLES`].
+    pub fn as_slice(&self) -> &[ObstacleWire] {
+        &self.obstacles[..(self.count as usize).min(MAX_OBSTACLES)]
+    }
+
+    /// The obstacles in use as world discs.
+    pub fn discs(&self) -> impl ExactSizeIterator<Item = Disc> + '_ {
+        self.as_slice().iter().map(|&o| Disc::from(o))
+    }
+
+    /// True when [`OBSTACLES_DYNAMIC`] is set.
+    pub fn is_dynamic(&self) -> bool {
+        self.flags & OBSTACLES_DYNAMIC != 0
+    }
+}
+
+impl Message for ObstacleSnapshot {
+    const TOPIC: &'static str = crate::service::TOPIC_OBSTACLES;
+
+    fn header(&self) -> &Header {
+        &self.header
+    }
+
+    fn validate(&self, now_ns: u64) -> Result<(), MessageError> {
+        Header::check_stamp(
+            "header.stamp_ns",
+            self.header.stamp_ns,
+            now_ns,
+            FUTURE_TOLERANCE_NS,
+        )?;
+        message::count_fits("count", self.count, MAX_OBSTACLES)?;
+        if self.flags & !OBSTACLES_KNOWN_FLAGS != 0 {
+            return Err(MessageError::UnknownCode {
+                field: "flags",
+                value: self.flags,
+            });
+        }
+        message::finite("period_s", &[self.period_s])?;
+        message::non_negative("period_s", self.period_s)?;
+        for (index, o) in self.as_slice().iter().enumerate() {
+            if !(o.x.is_finite() && o.y.is_finite() && o.r.is_finite()) {
+                let value = [o.x, o.y, o.r]
+                    .into_iter()
+                    .find(|v| !v.is_finite())
+                    .unwrap_or(o.x);
+                return Err(MessageError::NonFinite {
+                    field: "obstacles",
+                    index,
+                    value,
+                });
+            }
+            if o.r <= 0.0 {
+                return Err(MessageError::NonPositiveRadius {
+                    field: "obstacles",
+                    index,
+                    value: o.r,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use core::mem::{align_of, offset_of, size_of};
+
+    use super::*;
+    use crate::message::MessageErrorKind;
+
+    fn discs(n: usize) -> Vec<Disc> {
+        (0..n)
+            .map(|i| Disc::new(i as f64, -(i as f64), 0.5 + i as f64 * 0.01))
+            .collect()
+    }
+
+    fn valid() -> ObstacleSnapshot {
+        ObstacleSnapshot::from_slice(
+            Header {
+                seq: 1,
+                stamp_ns: 1_000,
+            },
+            &discs(3),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn layout_is_the_documented_one() {
+        assert_eq!(size_of::<ObstacleSnapshot>(), 1568);
+        assert_eq!(align_of::<ObstacleSnapshot>(), 8);
+        assert_eq!(size_of::<ObstacleWire>(), 24);
+        assert_eq!(offset_of!(ObstacleSnapshot, header), 0);
+        assert_eq!(offset_of!(ObstacleSnapshot, count), 16);
+        assert_eq!(offset_of!(ObstacleSnapshot, flags), 20);
+        assert_eq!(offset_of!(ObstacleSnapshot, period_s), 24);
+        assert_eq!(offset_of!(ObstacleSnapshot, obstacles), 32);
+        assert_eq!(offset_of!(ObstacleWire, r), 16);
+    }
+
+    #[test]
+    fn from_slice_round_trips_at_0_1_and_max() {
+        for n in [0, 1, MAX_OBSTACLES] {
+            let d = discs(n);
+            let sut = ObstacleSnapshot::from_slice(Header::default(), &d).unwrap();
+            assert_eq!(sut.count as usize, n);
+            assert_eq!(sut.discs().collect::<Vec<_>>(), d);
+        }
+    }
+
+    #[test]
+    fn from_slice_above_max_is_a_capacity_error() {
+        let err =
+            ObstacleSnapshot::from_slice(Header::default(), &discs(MAX_OBSTACLES + 1)).unwrap_err();
+        assert_eq!(
+            err,
+            CapacityError {
+                what: "obstacles",
+                len: 65,
+                capacity: 64
+            }
+        );
+    }
+
+    #[test]
+    fn set_obstacles_zeroes_the_tail() {
+        let mut sut = ObstacleSnapshot::from_slice(Header::default(), &discs(5)).unwrap();
+        sut.set_obstacles(&discs(2)).unwrap();
+        assert_eq!(sut.obstacles[2], ObstacleWire::default());
+    }
+
+    #[test]
+    fn corrupted_count_is_clamped_on_read_and_rejected_by_validate() {
+        let mut sut = valid();
+        sut.count = u32::MAX;
+        assert_eq!(sut.as_slice().len(), MAX_OBSTACLES);
+        assert_eq!(
+            sut.validate(2_000).unwrap_err().kind(),
+            MessageErrorKind::CountAboveCapacity
+        );
+    }
+
+    #[test]
+    fn validate_accepts_a_good_snapshot_and_a_dynamic_one() {
+        assert!(valid().validate(1_000).is_ok());
+        let dynamic = valid().with_period(0.2);
+        assert!(dynamic.is_dynamic());
+        assert!(dynamic.validate(1_000).is_ok());
+    }
+
+    #[test]
+    fn validate_rejects_bad_obstacles() {
+        let cases: [(fn(&mut ObstacleSnapshot), MessageErrorKind); 7] = [
+            (|s| s.obstacles[1].x = f64::NAN, MessageErrorKind::NonFinite),
+            (
+                |s| s.obstacles[2].y = f64::NEG_INFINITY,
+                MessageErrorKind::NonFinite,
+            ),
+            (
+                |s| s.obstacles[0].r = f64::INFINITY,
+                MessageErrorKind::NonFinite,
+            ),
+            (
+                |s| s.obstacles[0].r = 0.0,
+                MessageErrorKind::NonPositiveRadius,
+            ),
+            (
+                |s| s.obstacles[2].r = -1.0,
+                MessageErrorKind::NonPositiveRadius,
+            ),
+            (|s| s.period_s = -0.2, MessageErrorKind::Negative),
+            (|s| s.flags = 0x80, MessageErrorKind::UnknownCode),
+        ];
+        for (mutate, kind) in cases {
+            let mut sut = valid();
+            mutate(&mut sut);
+            assert_eq!(sut.validate(1_000).unwrap_err().kind(), kind, "{sut:?}");
+        }
+    }
+
+    #[test]
+    fn validate_ignores_garbage_beyond_count() {
+        let mut sut = valid();
+        sut.obstacles[10].r = f64::NAN;
+        assert!(sut.validate(1_000).is_ok());
+    }
+
+    #[test]
+    fn validate_rejects_a_stamp_from_the_future() {
+        let mut sut = valid();
+        sut.header.stamp_ns = 10 * FUTURE_TOLERANCE_NS;
+        assert_eq!(
+            sut.validate(0).unwrap_err().kind(),
+            MessageErrorKind::FutureStamp
+        );
+    }
+}
