@@ -57,7 +57,9 @@ impl FromStr for Variant {
         match s {
             "paper" => Ok(Variant::Paper),
             "refined" => Ok(Variant::Refined),
-            other => Err(format!("unknown variant '{other}' (expected paper or refined)")),
+            other => Err(format!(
+                "unknown variant '{other}' (expected paper or refined)"
+            )),
         }
     }
 }
@@ -204,7 +206,9 @@ impl Planner {
             )));
         }
         if !(r.safety_margin.is_finite() && r.safety_margin >= 0.0)
-            || r.route_margins.iter().any(|m| !(m.is_finite() && *m >= 0.0))
+            || r.route_margins
+                .iter()
+                .any(|m| !(m.is_finite() && *m >= 0.0))
         {
             return Err(PlanError::Config(
                 "margins must be finite and non-negative".into(),
@@ -325,7 +329,12 @@ impl Planner {
     /// The agents given to the optimizer before the uniform ones: previous best first, then
     /// (refined) the fitted exact routes and the straight line, then the rest of the previous
     /// population.
-    fn seeds(&mut self, world: &World<'_>, problem: &PathProblem, inflated: &[Disc]) -> Vec<Vec<f64>> {
+    fn seeds(
+        &mut self,
+        world: &World<'_>,
+        problem: &PathProblem,
+        inflated: &[Disc],
+    ) -> Vec<Vec<f64>> {
         let n = self.cfg.agents;
         let previous = if self.cfg.warm_start {
             self.last_population.take().unwrap_or_default()
@@ -374,7 +383,12 @@ fn split_budget(budget: Budget, share: f64) -> Budget {
 
 /// How many evaluations the local refinement may spend after the swarm used `swarm_evals`
 /// in `swarm_elapsed`, with `spent` of the call's time gone.
-fn refine_evals(budget: Budget, swarm_elapsed: &Duration, swarm_evals: u64, spent: Duration) -> u64 {
+fn refine_evals(
+    budget: Budget,
+    swarm_elapsed: &Duration,
+    swarm_evals: u64,
+    spent: Duration,
+) -> u64 {
     /// Fixed refinement effort when the budget counts iterations.
     const ITERATION_BUDGET_REFINE_EVALS: u64 = 2_000;
     match budget {

@@ -1,5 +1,5 @@
 //! System harness shared by the end-to-end tests and the launch/soak/montecarlo tools.
 
 pub mod plots;
-pub mod stats;
 pub mod proc;
+pub mod stats;

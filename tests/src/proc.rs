@@ -83,8 +83,14 @@ impl Proc {
             .stderr(Stdio::piped());
         let mut child = cmd.spawn()?;
         let lines = Arc::new(Lines::default());
-        let out = child.stdout.take().map(|s| Box::new(s) as Box<dyn Read + Send>);
-        let err = child.stderr.take().map(|s| Box::new(s) as Box<dyn Read + Send>);
+        let out = child
+            .stdout
+            .take()
+            .map(|s| Box::new(s) as Box<dyn Read + Send>);
+        let err = child
+            .stderr
+            .take()
+            .map(|s| Box::new(s) as Box<dyn Read + Send>);
         for stream in [out, err].into_iter().flatten() {
             let lines = Arc::clone(&lines);
             let tag = name.to_string();

@@ -63,11 +63,19 @@ struct Args {
     #[arg(long, group = "budget")]
     max_iters: Option<usize>,
     /// Evaluate this decision vector x1,..,xn,y1,..,yn instead of optimising.
-    #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
-    evaluate: Option<Vec<f64>>,
+    #[arg(long, value_parser = parse_decision, allow_hyphen_values = true)]
+    evaluate: Option<Decision>,
     /// Print one JSON object instead of a human summary.
     #[arg(long)]
     json: bool,
+}
+
+/// A decision vector given on the command line.
+#[derive(Debug, Clone)]
+struct Decision(Vec<f64>);
+
+fn parse_decision(s: &str) -> Result<Decision, String> {
+    parse_vector(s).map(Decision)
 }
 
 fn main() -> ExitCode {
@@ -96,10 +104,10 @@ fn run(args: &Args) -> Result<(), String> {
     if !(args.clearance.is_finite() && args.clearance >= 0.0) {
         return Err(format!("--clearance must be >= 0, got {}", args.clearance));
     }
-    let (start, goal) = (scenario.start(), scenario.goal());
+    let (start, goal) = (scenario.start, scenario.goal);
     for (what, p) in [("start", start), ("goal", goal)] {
         if let Some(i) = scenario
-            .obstacles()
+            .obstacles
             .iter()
             .position(|d| d.inflated(args.clearance).contains(p))
         {
@@ -115,7 +123,7 @@ fn run(args: &Args) -> Result<(), String> {
         ..PathParams::default()
     };
     let inflated: Vec<_> = scenario
-        .obstacles()
+        .obstacles
         .iter()
         .map(|d| d.inflated(args.clearance))
         .collect();
@@ -123,9 +131,15 @@ fn run(args: &Args) -> Result<(), String> {
         .map_err(|e| e.to_string())?
         .map(|sp| sp.length);
 
-    if let Some(z) = &args.evaluate {
-        let problem = PathProblem::new(start, goal, scenario.obstacles(), scenario.bounds(), path)
-            .map_err(|e| e.to_string())?;
+    if let Some(Decision(z)) = &args.evaluate {
+        let problem = PathProblem::new(
+            start,
+            goal,
+            &scenario.obstacles,
+            [scenario.lb, scenario.ub],
+            path,
+        )
+        .map_err(|e| e.to_string())?;
         if z.len() != problem.dim() {
             return Err(format!(
                 "--evaluate needs {} numbers (x1..x{n},y1..y{n}), got {}",
@@ -138,7 +152,7 @@ fn run(args: &Args) -> Result<(), String> {
         let mut waypoints = Vec::new();
         problem.samples_into(z, &mut waypoints);
         let mut out = eval_json(&eval, z, &waypoints, exact);
-        out["scenario"] = json!(scenario.name());
+        out["scenario"] = json!(&scenario.name);
         return print(args.json, &out);
     }
 
@@ -147,7 +161,7 @@ fn run(args: &Args) -> Result<(), String> {
         variant: args.variant,
         agents: args.agents,
         path,
-        bounds: scenario.bounds(),
+        bounds: [scenario.lb, scenario.ub],
         warm_start: false,
         ..PlannerConfig::default()
     };
@@ -155,10 +169,10 @@ fn run(args: &Args) -> Result<(), String> {
     let world = World {
         start,
         goal,
-        obstacles: scenario.obstacles(),
+        obstacles: &scenario.obstacles,
     };
     let plan = planner.plan(&world, budget).map_err(|e| e.to_string())?;
-    let out = plan_json(args, scenario.name(), &plan, exact);
+    let out = plan_json(args, &scenario.name, &plan, exact);
     print(args.json, &out)
 }
 
