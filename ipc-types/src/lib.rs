@@ -22,7 +22,7 @@ pub mod path;
 pub mod robot_state;
 pub mod scenario;
 pub mod service;
-// pub mod transport;
+pub mod transport;
 pub mod world;
 
 pub use goal::Goal;

@@ -208,6 +208,8 @@ mod tests {
     use super::*;
     use crate::message::MessageErrorKind;
 
+    type Case = (fn(&mut ObstacleSnapshot), MessageErrorKind);
+
     fn discs(n: usize) -> Vec<Disc> {
         (0..n)
             .map(|i| Disc::new(i as f64, -(i as f64), 0.5 + i as f64 * 0.01))
@@ -290,7 +292,7 @@ mod tests {
 
     #[test]
     fn validate_rejects_bad_obstacles() {
-        let cases: [(fn(&mut ObstacleSnapshot), MessageErrorKind); 7] = [
+        let cases: [Case; 7] = [
             (|s| s.obstacles[1].x = f64::NAN, MessageErrorKind::NonFinite),
             (
                 |s| s.obstacles[2].y = f64::NEG_INFINITY,

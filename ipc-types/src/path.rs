@@ -245,6 +245,8 @@ mod tests {
     use super::*;
     use crate::message::MessageErrorKind;
 
+    type Case = (fn(&mut PlannedPath), MessageErrorKind);
+
     fn points(n: usize) -> Vec<Point2> {
         (0..n)
             .map(|i| Point2::new(i as f64 * 0.1, 2.0 - i as f64 * 0.01))
@@ -326,7 +328,7 @@ mod tests {
 
     #[test]
     fn validate_rejects_what_a_receiver_must_not_follow() {
-        let cases: [(fn(&mut PlannedPath), MessageErrorKind); 11] = [
+        let cases: [Case; 11] = [
             (
                 |s| s.waypoints[4][1] = f64::NAN,
                 MessageErrorKind::NonFinite,

@@ -188,6 +188,8 @@ mod tests {
     use super::*;
     use crate::message::MessageErrorKind;
 
+    type Case = (fn(&mut RobotState), MessageErrorKind);
+
     fn valid() -> RobotState {
         RobotState {
             header: Header {
@@ -247,7 +249,7 @@ mod tests {
 
     #[test]
     fn validate_rejects_what_a_receiver_must_not_use() {
-        let cases: [(fn(&mut RobotState), MessageErrorKind); 9] = [
+        let cases: [Case; 9] = [
             (|s| s.odom.x = f64::NAN, MessageErrorKind::NonFinite),
             (
                 |s| s.truth.theta = f64::INFINITY,
