@@ -192,6 +192,44 @@ pub fn unique_prefix(tag: &str) -> String {
     format!("rp{}_{tag}_{n}_", std::process::id())
 }
 
+/// A throwaway iceoryx2 domain for one test (or one e2e run): a [`unique_prefix`] config.
+///
+/// iceoryx2 0.10 keeps one 16-byte global-management segment per prefix in `/dev/shm`
+/// (`<prefix>…_node.0_10_0.global_mgmt`) after every node is gone; dropping the domain
+/// removes it, so test runs leave nothing behind. Declare it *before* the nodes (it must be
+/// dropped after them) and drop it only when no process uses the prefix any more.
+pub struct TestDomain {
+    prefix: String,
+    config: Config,
+}
+
+impl TestDomain {
+    /// A new domain named after `tag`.
+    pub fn new(tag: &str) -> Result<Self, NodeOpenError> {
+        let prefix = unique_prefix(tag);
+        let config = iceoryx_config(Some(&prefix))?;
+        Ok(Self { prefix, config })
+    }
+
+    /// The config to create nodes with.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// The prefix, e.g. for `REPLAN_IOX2_PREFIX` of child processes.
+    pub fn prefix(&self) -> &str {
+        &self.prefix
+    }
+}
+
+impl Drop for TestDomain {
+    fn drop(&mut self) {
+        // SAFETY: the prefix is unique to this process (pid + counter) and, per the type's
+        // contract, no node of the domain is alive any more.
+        let _ = unsafe { iceoryx2::testing::remove_global_mgmt_segment::<Svc>(&self.config) };
+    }
+}
+
 /// Creates node `name` with SIGINT/SIGTERM handling installed now, then removes the
 /// resources of dead nodes left by earlier runs (`try_cleanup_dead_nodes`).
 pub fn open_node(name: &str, config: &Config) -> Result<Node<Svc>, NodeOpenError> {

@@ -9,11 +9,11 @@ use std::time::Instant;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
 use ipc_types::Goal;
-use ipc_types::transport::{Inbox, Svc, iceoryx_config, open_node, unique_prefix};
+use ipc_types::transport::{Inbox, Svc, TestDomain, open_node};
 
 fn run_until_signal(signal: libc::c_int) -> (WaitSetRunResult, Duration) {
-    let config = iceoryx_config(Some(&unique_prefix("signal"))).unwrap();
-    let node = open_node("signal", &config).unwrap();
+    let domain = TestDomain::new("signal").unwrap();
+    let node = open_node("signal", domain.config()).unwrap();
     let inbox = Inbox::<Goal>::open(&node, "ns").unwrap();
     let waitset = WaitSetBuilder::new().create::<Svc>().unwrap();
     let _notification = waitset.attach_notification(inbox.listener()).unwrap();

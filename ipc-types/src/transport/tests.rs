@@ -14,12 +14,13 @@ use crate::world::Point2;
 
 const WAKE_TIMEOUT: Duration = Duration::from_secs(2);
 
-fn nodes(tag: &str) -> (Node<Svc>, Node<Svc>) {
-    let config = iceoryx_config(Some(&unique_prefix(tag))).unwrap();
-    (
-        open_node("publisher", &config).unwrap(),
-        open_node("subscriber", &config).unwrap(),
-    )
+/// A domain and two nodes in it. Bind the domain first: locals drop in reverse order, so it
+/// then outlives the nodes.
+fn nodes(tag: &str) -> (TestDomain, Node<Svc>, Node<Svc>) {
+    let domain = TestDomain::new(tag).unwrap();
+    let publisher = open_node("publisher", domain.config()).unwrap();
+    let subscriber = open_node("subscriber", domain.config()).unwrap();
+    (domain, publisher, subscriber)
 }
 
 fn goal(seq: u64) -> Goal {
@@ -50,7 +51,7 @@ fn wait_once<T: Message>(inbox: &Inbox<T>, timeout: Duration) -> (usize, Option<
 
 #[test]
 fn send_wakes_a_waitset_and_drain_latest_returns_the_last_of_several() {
-    let (pub_node, sub_node) = nodes("wake");
+    let (_domain, pub_node, sub_node) = nodes("wake");
     let inbox = Inbox::<Goal>::open(&sub_node, "ns").unwrap();
     let mut topic = Topic::<Goal>::open(&pub_node, "ns").unwrap();
     assert_eq!(topic.service_name(), "replan/ns/goal");
@@ -73,7 +74,7 @@ fn send_wakes_a_waitset_and_drain_latest_returns_the_last_of_several() {
 
 #[test]
 fn idle_waiting_does_not_spin() {
-    let (pub_node, sub_node) = nodes("idle");
+    let (_domain, pub_node, sub_node) = nodes("idle");
     let inbox = Inbox::<Goal>::open(&sub_node, "ns").unwrap();
     let topic = Topic::<Goal>::open(&pub_node, "ns").unwrap();
     topic.send(&goal(0)).unwrap();
@@ -91,7 +92,7 @@ fn idle_waiting_does_not_spin() {
 
 #[test]
 fn a_late_inbox_gets_the_last_sample_from_history() {
-    let (pub_node, sub_node) = nodes("late");
+    let (_domain, pub_node, sub_node) = nodes("late");
     let topic = Topic::<PlannedPath>::open(&pub_node, "ns").unwrap();
     let mut last = PlannedPath::default();
     for seq in 0..3 {
@@ -114,7 +115,7 @@ fn a_late_inbox_gets_the_last_sample_from_history() {
 #[test]
 fn without_refresh_history_waits_for_the_next_send() {
     // iceoryx2 delivers history from the publisher's side only.
-    let (pub_node, sub_node) = nodes("norefresh");
+    let (_domain, pub_node, sub_node) = nodes("norefresh");
     let topic = Topic::<Goal>::open(&pub_node, "ns").unwrap();
     topic.send(&goal(3)).unwrap();
     let inbox = Inbox::<Goal>::open(&sub_node, "ns").unwrap();
@@ -126,7 +127,7 @@ fn without_refresh_history_waits_for_the_next_send() {
 
 #[test]
 fn namespaces_isolate() {
-    let (pub_node, sub_node) = nodes("iso");
+    let (_domain, pub_node, sub_node) = nodes("iso");
     let inbox_a = Inbox::<Goal>::open(&sub_node, "a").unwrap();
     let inbox_b = Inbox::<Goal>::open(&sub_node, "b").unwrap();
     let topic_b = Topic::<Goal>::open(&pub_node, "b").unwrap();
@@ -138,8 +139,8 @@ fn namespaces_isolate() {
 
 #[test]
 fn prefixes_isolate() {
-    let (pub_node, _) = nodes("pfx1");
-    let (_, sub_node) = nodes("pfx2");
+    let (_domain1, pub_node, _) = nodes("pfx1");
+    let (_domain2, _, sub_node) = nodes("pfx2");
     let inbox = Inbox::<Goal>::open(&sub_node, "ns").unwrap();
     let topic = Topic::<Goal>::open(&pub_node, "ns").unwrap();
     assert_eq!(topic.send(&goal(1)).unwrap(), 0);
@@ -148,7 +149,7 @@ fn prefixes_isolate() {
 
 #[test]
 fn a_full_service_is_an_error_naming_the_port_and_the_limit() {
-    let (node, _) = nodes("full");
+    let (_domain, node, _) = nodes("full");
     let topics: Vec<_> = (0..MAX_PUBLISHERS)
         .map(|_| Topic::<Goal>::open(&node, "ns").unwrap())
         .collect();
@@ -170,7 +171,8 @@ fn a_full_service_is_an_error_naming_the_port_and_the_limit() {
 
 #[test]
 fn bad_names_and_prefixes_are_errors() {
-    let config = iceoryx_config(Some(&unique_prefix("names"))).unwrap();
+    let domain = TestDomain::new("names").unwrap();
+    let config = domain.config().clone();
     assert!(matches!(
         iceoryx_config(Some("a/b")),
         Err(NodeOpenError::Prefix(_))
@@ -185,6 +187,20 @@ fn bad_names_and_prefixes_are_errors() {
         .err()
         .expect("bad namespace");
     assert!(matches!(err, TopicOpenError::Name(_)), "{err}");
+}
+
+#[test]
+fn a_dropped_test_domain_leaves_no_global_segment() {
+    let prefix = {
+        let (domain, _, _) = nodes("leftover");
+        domain.prefix().to_owned()
+    };
+    let left: Vec<_> = std::fs::read_dir("/dev/shm")
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with(&prefix))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
 }
 
 #[test]
