@@ -23,7 +23,14 @@ pub enum Algorithm {
 
 impl Algorithm {
     /// All six, the hybrid first (the order of the paper's tables).
-    pub const ALL: [Algorithm; 6] = [Self::Hybrid, Self::Hho, Self::Avoa, Self::Woa, Self::Gwo, Self::Sca];
+    pub const ALL: [Algorithm; 6] = [
+        Self::Hybrid,
+        Self::Hho,
+        Self::Avoa,
+        Self::Woa,
+        Self::Gwo,
+        Self::Sca,
+    ];
 
     /// The name accepted by [`FromStr`] and printed by [`fmt::Display`].
     pub fn as_str(self) -> &'static str {
@@ -90,12 +97,30 @@ pub(crate) fn probability(name: &'static str, value: f64) -> Result<f64, ParamEr
 
 /// `value` if it is finite and > 0.
 pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, ParamError> {
-    check(name, value, value.is_finite() && value > 0.0, "finite and > 0")
+    check(
+        name,
+        value,
+        value.is_finite() && value > 0.0,
+        "finite and > 0",
+    )
 }
 
 /// `value` if `ok`, else the error naming `expected`.
-pub(crate) fn check(name: &'static str, value: f64, ok: bool, expected: &'static str) -> Result<f64, ParamError> {
-    if ok { Ok(value) } else { Err(ParamError { name, value, expected }) }
+pub(crate) fn check(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    expected: &'static str,
+) -> Result<f64, ParamError> {
+    if ok {
+        Ok(value)
+    } else {
+        Err(ParamError {
+            name,
+            value,
+            expected,
+        })
+    }
 }
 
 #[cfg(test)]
@@ -109,12 +134,18 @@ mod tests {
         }
         assert_eq!("HHO".parse::<Algorithm>(), Ok(Algorithm::Hho));
         let err = "pso".parse::<Algorithm>().unwrap_err().to_string();
-        assert!(err.contains("`pso`") && err.contains("hybrid, hho, avoa, woa, gwo, sca"), "{err}");
+        assert!(
+            err.contains("`pso`") && err.contains("hybrid, hho, avoa, woa, gwo, sca"),
+            "{err}"
+        );
     }
 
     #[test]
     fn build_gives_each_algorithm_its_name() {
-        let names: Vec<_> = Algorithm::ALL.into_iter().map(|a| build(a).name()).collect();
+        let names: Vec<_> = Algorithm::ALL
+            .into_iter()
+            .map(|a| build(a).name())
+            .collect();
         assert_eq!(names, ["HHO-AVOA", "HHO", "AVOA", "WOA", "GWO", "SCA"]);
     }
 
@@ -122,6 +153,9 @@ mod tests {
     fn checks_reject_out_of_range_and_nan() {
         assert!(probability("p", 0.6).is_ok());
         assert!(probability("p", f64::NAN).is_err());
-        assert_eq!(positive("b", -1.0).unwrap_err().to_string(), "parameter `b` = -1 is invalid: must be finite and > 0");
+        assert_eq!(
+            positive("b", -1.0).unwrap_err().to_string(),
+            "parameter `b` = -1 is invalid: must be finite and > 0"
+        );
     }
 }

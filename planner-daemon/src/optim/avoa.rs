@@ -22,7 +22,7 @@ use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
 use super::algorithm::{check, probability};
-use super::{levy::Levy, Objective, Optimizer, ParamError, Rng, Swarm};
+use super::{Objective, Optimizer, ParamError, Rng, Swarm, levy::Levy};
 
 /// AVOA's tunables; defaults from the paper and code.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -46,7 +46,15 @@ pub struct AvoaParams {
 
 impl Default for AvoaParams {
     fn default() -> Self {
-        Self { p1: 0.6, p2: 0.4, p3: 0.6, alpha: 0.8, betha: 0.2, gamma: 2.5, beta: 1.5 }
+        Self {
+            p1: 0.6,
+            p2: 0.4,
+            p3: 0.6,
+            alpha: 0.8,
+            betha: 0.2,
+            gamma: 2.5,
+            beta: 1.5,
+        }
     }
 }
 
@@ -54,8 +62,18 @@ impl Default for AvoaParams {
 pub(crate) fn check_roulette(alpha: f64, betha: f64, gamma: f64) -> Result<(), ParamError> {
     probability("alpha", alpha)?;
     probability("betha", betha)?;
-    check("betha", betha, (alpha + betha - 1.0).abs() < 1e-9, "1 - alpha")?;
-    check("gamma", gamma, gamma.is_finite() && gamma > 0.0, "finite and > 0")?;
+    check(
+        "betha",
+        betha,
+        (alpha + betha - 1.0).abs() < 1e-9,
+        "1 - alpha",
+    )?;
+    check(
+        "gamma",
+        gamma,
+        gamma.is_finite() && gamma > 0.0,
+        "finite and > 0",
+    )?;
     Ok(())
 }
 
@@ -72,7 +90,12 @@ pub(crate) struct BestVultures {
 impl BestVultures {
     /// Zero vectors with cost inf, as MATLAB initialises them.
     pub(crate) fn reset(&mut self, d: usize) {
-        *self = Self { bv1: vec![0.0; d], f1: f64::INFINITY, bv2: vec![0.0; d], f2: f64::INFINITY };
+        *self = Self {
+            bv1: vec![0.0; d],
+            f1: f64::INFINITY,
+            bv2: vec![0.0; d],
+            f2: f64::INFINITY,
+        };
     }
 
     /// MATLAB's two separate `if`s, the second one against the possibly updated BV1.
@@ -89,7 +112,11 @@ impl BestVultures {
 
     /// `R` (eq 17): BV1 if `rand <= alpha` (cumulative roulette over `[alpha, betha]`).
     pub(crate) fn select(&self, alpha: f64, rng: &mut Rng) -> &[f64] {
-        if rng.random::<f64>() <= alpha { &self.bv1 } else { &self.bv2 }
+        if rng.random::<f64>() <= alpha {
+            &self.bv1
+        } else {
+            &self.bv2
+        }
     }
 }
 
@@ -126,8 +153,16 @@ pub(crate) fn exploration(s: &mut Swarm, i: usize, r: &[f64], f_sat: f64, p1: f6
 }
 
 /// Exploitation (|F| < 1), the branch structure of `exploitation.m`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn exploitation(
-    s: &mut Swarm, i: usize, bv: &BestVultures, r: &[f64], f_sat: f64, p: &AvoaParams, levy: &Levy, rng: &mut Rng,
+    s: &mut Swarm,
+    i: usize,
+    bv: &BestVultures,
+    r: &[f64],
+    f_sat: f64,
+    p: &AvoaParams,
+    levy: &Levy,
+    rng: &mut Rng,
 ) {
     if f_sat.abs() < 0.5 {
         if rng.random::<f64>() < p.p2 {
@@ -163,7 +198,11 @@ pub(crate) fn rotating_flight(s: &mut Swarm, i: usize, r: &[f64], rng: &mut Rng)
 
 /// Accumulation of vultures around the food (eq 26, element-wise, no epsilon).
 pub(crate) fn accumulation(s: &mut Swarm, i: usize, bv: &BestVultures, f_sat: f64) {
-    for ((x, &b1), &b2) in s.x[i * s.d..(i + 1) * s.d].iter_mut().zip(&bv.bv1).zip(&bv.bv2) {
+    for ((x, &b1), &b2) in s.x[i * s.d..(i + 1) * s.d]
+        .iter_mut()
+        .zip(&bv.bv1)
+        .zip(&bv.bv2)
+    {
         let a1 = b1 - (b1 * *x) / (b1 - *x * *x) * f_sat;
         let a2 = b2 - (b2 * *x) / (b2 - *x * *x) * f_sat;
         *x = (a1 + a2) / 2.0;
@@ -171,7 +210,14 @@ pub(crate) fn accumulation(s: &mut Swarm, i: usize, bv: &BestVultures, f_sat: f6
 }
 
 /// Aggressive competition for food (eq 27): `X <- R - |R - X| F LF(D)`.
-pub(crate) fn aggressive_competition(s: &mut Swarm, i: usize, r: &[f64], f_sat: f64, levy: &Levy, rng: &mut Rng) {
+pub(crate) fn aggressive_competition(
+    s: &mut Swarm,
+    i: usize,
+    r: &[f64],
+    f_sat: f64,
+    levy: &Levy,
+    rng: &mut Rng,
+) {
     levy.fill(&mut s.scratch.levy, rng);
     let row = &mut s.x[i * s.d..(i + 1) * s.d];
     for ((x, &rj), &lf) in row.iter_mut().zip(r).zip(&s.scratch.levy) {
@@ -192,7 +238,7 @@ pub(crate) fn guard_non_finite(s: &mut Swarm, i: usize) {
 }
 
 /// African Vultures Optimization Algorithm.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Avoa {
     p: AvoaParams,
     levy: Levy,
@@ -206,13 +252,11 @@ impl Avoa {
             probability(name, v)?;
         }
         check_roulette(p.alpha, p.betha, p.gamma)?;
-        Ok(Self { p, levy: Levy::new(p.beta)?, bv: BestVultures::default() })
-    }
-}
-
-impl Default for Avoa {
-    fn default() -> Self {
-        Self { p: AvoaParams::default(), levy: Levy::default(), bv: BestVultures::default() }
+        Ok(Self {
+            p,
+            levy: Levy::new(p.beta)?,
+            bv: BestVultures::default(),
+        })
     }
 }
 
@@ -258,7 +302,9 @@ mod tests {
         bv.reset(1);
         bv.bv1[0] = 1.0;
         let mut rng = Rng::seed_from_u64(4);
-        let hits = (0..20_000).filter(|_| bv.select(0.8, &mut rng)[0] == 1.0).count();
+        let hits = (0..20_000)
+            .filter(|_| bv.select(0.8, &mut rng)[0] == 1.0)
+            .count();
         assert!((hits as f64 / 20_000.0 - 0.8).abs() < 0.01, "{hits}"); // sd 0.003
     }
 
@@ -269,7 +315,10 @@ mod tests {
         for c in [5.0, 4.0, 3.0] {
             bv.offer(&[c], c); // strictly improving sweep: BV2 never set
         }
-        assert_eq!((bv.f1, bv.bv1[0], bv.f2, bv.bv2[0]), (3.0, 3.0, f64::INFINITY, 0.0));
+        assert_eq!(
+            (bv.f1, bv.bv1[0], bv.f2, bv.bv2[0]),
+            (3.0, 3.0, f64::INFINITY, 0.0)
+        );
         bv.offer(&[4.5], 4.5);
         bv.offer(&[3.3], 3.0); // ties BV1: neither
         bv.offer(&[2.0], 2.0); // new BV1, the old one is not pushed down
@@ -278,7 +327,8 @@ mod tests {
 
     fn exploring_share(tau: f64) -> f64 {
         let mut rng = Rng::seed_from_u64(9);
-        let n = (0..20_000).filter(|_| satiation(starvation(tau, 2.5, &mut rng), &mut rng).abs() >= 1.0);
+        let n = (0..20_000)
+            .filter(|_| satiation(starvation(tau, 2.5, &mut rng), &mut rng).abs() >= 1.0);
         n.count() as f64 / 20_000.0
     }
 

@@ -140,7 +140,12 @@ pub fn minimize_observed(
         iterations: s.t,
         elapsed: start.elapsed(),
         convergence,
-        population: s.x.chunks_exact(s.d.max(1)).take(s.n).map(<[f64]>::to_vec).collect(),
+        population: s
+            .x
+            .chunks_exact(s.d.max(1))
+            .take(s.n)
+            .map(<[f64]>::to_vec)
+            .collect(),
         stop,
     }
 }
@@ -164,7 +169,7 @@ fn place(s: &mut Swarm, init: Init, rng: &mut Rng) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::{build, testfns::Sphere, Algorithm};
+    use crate::optim::{Algorithm, build, testfns::Sphere};
     use rand::SeedableRng;
 
     #[test]
@@ -174,11 +179,27 @@ mod tests {
         let mut seen = Vec::new();
         let mut opt = build(Algorithm::Woa); // exactly N evaluations per iteration
         let mut obs = |s: &Swarm| seen.push((s.t, s.tau));
-        minimize_observed(&mut *opt, &f, Init::Uniform, 5, Budget::Iterations(4), &mut rng, &mut obs);
+        minimize_observed(
+            &mut *opt,
+            &f,
+            Init::Uniform,
+            5,
+            Budget::Iterations(4),
+            &mut rng,
+            &mut obs,
+        );
         assert_eq!(seen, [(1, 0.0), (2, 0.25), (3, 0.5), (4, 0.75)]);
         let mut taus = Vec::new();
         let mut obs = |s: &Swarm| taus.push(s.tau);
-        minimize_observed(&mut *opt, &f, Init::Uniform, 5, Budget::Evaluations(20), &mut rng, &mut obs);
+        minimize_observed(
+            &mut *opt,
+            &f,
+            Init::Uniform,
+            5,
+            Budget::Evaluations(20),
+            &mut rng,
+            &mut obs,
+        );
         assert_eq!(taus, [0.0, 0.25, 0.5, 0.75]);
     }
 
@@ -187,9 +208,16 @@ mod tests {
         let f = Sphere::new(2);
         let mut rng = Rng::seed_from_u64(0);
         let mut opt = build(Algorithm::Hho);
-        for b in [Budget::Iterations(0), Budget::Evaluations(0), Budget::Time(Duration::ZERO)] {
+        for b in [
+            Budget::Iterations(0),
+            Budget::Evaluations(0),
+            Budget::Time(Duration::ZERO),
+        ] {
             let out = minimize(&mut *opt, &f, Init::Uniform, 4, b, &mut rng);
-            assert_eq!((out.iterations, out.evals, out.best_f), (0, 0, f64::INFINITY));
+            assert_eq!(
+                (out.iterations, out.evals, out.best_f),
+                (0, 0, f64::INFINITY)
+            );
             assert_eq!(out.population.len(), 4);
         }
     }

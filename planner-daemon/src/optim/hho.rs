@@ -18,7 +18,7 @@
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
-use super::{levy::Levy, Objective, Optimizer, ParamError, Rng, Swarm};
+use super::{Objective, Optimizer, ParamError, Rng, Swarm, levy::Levy};
 
 /// HHO's tunables; defaults from the paper and code.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -32,7 +32,10 @@ pub struct HhoParams {
 
 impl Default for HhoParams {
     fn default() -> Self {
-        Self { beta: 1.5, clamp_dives: false }
+        Self {
+            beta: 1.5,
+            clamp_dives: false,
+        }
     }
 }
 
@@ -55,8 +58,16 @@ pub struct Hho {
 impl Hho {
     /// HHO with `p`, checked once.
     pub fn new(p: HhoParams) -> Result<Self, ParamError> {
-        let dive = Dive { levy: Levy::new(p.beta)?, clamp: p.clamp_dives };
-        Ok(Self { dive, rabbit: Vec::new(), rabbit_f: f64::INFINITY, explorations: 0 })
+        let dive = Dive {
+            levy: Levy::new(p.beta)?,
+            clamp: p.clamp_dives,
+        };
+        Ok(Self {
+            dive,
+            rabbit: Vec::new(),
+            rabbit_f: f64::INFINITY,
+            explorations: 0,
+        })
     }
 
     /// Hawks that took the exploration phase (`|E| >= 1`) in the last step.
@@ -67,8 +78,16 @@ impl Hho {
 
 impl Default for Hho {
     fn default() -> Self {
-        let dive = Dive { levy: Levy::default(), clamp: false };
-        Self { dive, rabbit: Vec::new(), rabbit_f: f64::INFINITY, explorations: 0 }
+        let dive = Dive {
+            levy: Levy::default(),
+            clamp: false,
+        };
+        Self {
+            dive,
+            rabbit: Vec::new(),
+            rabbit_f: f64::INFINITY,
+            explorations: 0,
+        }
     }
 }
 
@@ -165,7 +184,13 @@ pub(crate) fn hard_besiege(s: &mut Swarm, i: usize, rabbit: &[f64], e: f64) {
 
 /// Soft besiege with progressive rapid dives (eqs 9, 10, 13): `Y = X_rab - E |J X_rab - X|`.
 pub(crate) fn soft_besiege_with_progressive_rapid_dives(
-    s: &mut Swarm, i: usize, rabbit: &[f64], e: f64, dive: &Dive, f: &dyn Objective, rng: &mut Rng,
+    s: &mut Swarm,
+    i: usize,
+    rabbit: &[f64],
+    e: f64,
+    dive: &Dive,
+    f: &dyn Objective,
+    rng: &mut Rng,
 ) {
     let jump = 2.0 * (1.0 - rng.random::<f64>());
     for j in 0..s.d {
@@ -176,7 +201,13 @@ pub(crate) fn soft_besiege_with_progressive_rapid_dives(
 
 /// Hard besiege with progressive rapid dives (eqs 14-16): `Y = X_rab - E |J X_rab - X_m|`.
 pub(crate) fn hard_besiege_with_progressive_rapid_dives(
-    s: &mut Swarm, i: usize, rabbit: &[f64], e: f64, dive: &Dive, f: &dyn Objective, rng: &mut Rng,
+    s: &mut Swarm,
+    i: usize,
+    rabbit: &[f64],
+    e: f64,
+    dive: &Dive,
+    f: &dyn Objective,
+    rng: &mut Rng,
 ) {
     let jump = 2.0 * (1.0 - rng.random::<f64>());
     s.update_mean();
@@ -251,12 +282,18 @@ mod tests {
     fn dives_are_greedy_and_count_their_calls() {
         let (f, mut rng) = (Sphere::new(3), Rng::seed_from_u64(1));
         let mut s = Swarm::new(&f, 2);
-        let dive = Dive { levy: Levy::new(1.5).unwrap(), clamp: false };
+        let dive = Dive {
+            levy: Levy::new(1.5).unwrap(),
+            clamp: false,
+        };
         s.row_mut(0).copy_from_slice(&[0.5, 0.0, 0.0]);
         s.evaluate(&f, 0);
         s.scratch.y.copy_from_slice(&[0.1, 0.0, 0.0]); // Y better: taken, one call
         progressive_rapid_dives(&mut s, 0, &dive, &f, &mut rng);
-        assert_eq!((s.row(0), s.fx[0], s.eval.evals()), (&[0.1, 0.0, 0.0][..], 0.1 * 0.1, 2));
+        assert_eq!(
+            (s.row(0), s.fx[0], s.eval.evals()),
+            (&[0.1, 0.0, 0.0][..], 0.1 * 0.1, 2)
+        );
         s.row_mut(1).fill(0.0); // at the optimum: neither Y nor Z can beat it
         s.evaluate(&f, 1);
         s.scratch.y.copy_from_slice(&[3.0, -2.0, 1.0]);
@@ -269,19 +306,37 @@ mod tests {
         use std::cell::Cell;
         struct Outside(Sphere, Cell<u32>); // counts evaluations outside [-100, 100]
         impl Objective for Outside {
-            fn dim(&self) -> usize { self.0.dim() }
-            fn lower(&self, j: usize) -> f64 { self.0.lower(j) }
-            fn upper(&self, j: usize) -> f64 { self.0.upper(j) }
+            fn dim(&self) -> usize {
+                self.0.dim()
+            }
+            fn lower(&self, j: usize) -> f64 {
+                self.0.lower(j)
+            }
+            fn upper(&self, j: usize) -> f64 {
+                self.0.upper(j)
+            }
             fn cost(&self, x: &[f64]) -> f64 {
-                self.1.set(self.1.get() + u32::from(x.iter().any(|v| v.abs() > 100.0)));
+                self.1
+                    .set(self.1.get() + u32::from(x.iter().any(|v| v.abs() > 100.0)));
                 self.0.cost(x)
             }
         }
         for (clamp, outside) in [(false, true), (true, false)] {
             let f = Outside(Sphere::shifted(6, 150.0), Cell::new(0));
-            let mut hho = Hho::new(HhoParams { clamp_dives: clamp, ..HhoParams::default() }).unwrap();
+            let mut hho = Hho::new(HhoParams {
+                clamp_dives: clamp,
+                ..HhoParams::default()
+            })
+            .unwrap();
             let b = crate::optim::Budget::Iterations(30);
-            crate::optim::minimize(&mut hho, &f, crate::optim::Init::Uniform, 20, b, &mut Rng::seed_from_u64(2));
+            crate::optim::minimize(
+                &mut hho,
+                &f,
+                crate::optim::Init::Uniform,
+                20,
+                b,
+                &mut Rng::seed_from_u64(2),
+            );
             assert_eq!(f.1.get() > 0, outside, "clamp_dives = {clamp}");
         }
     }

@@ -6,7 +6,7 @@
 //! algorithm seamlessly transitions to the HHO strategy for local exploitation".
 //!
 //! The "recommended reading" of Algorithm 3 (notes §9 items 16-19, §11), composed from the
-//! [`avoa`](super::avoa) and [`hho`](super::hho) phase functions, none copied:
+//! [`avoa`] and [`hho`] phase functions, none copied:
 //! ONE population (Alg 3 initialises hawks too but never uses them); each iteration
 //! evaluates every agent and updates the AVOA memories BV1/BV2; draws AVOA's per-iteration
 //! starvation term; then per agent `F` and `R`: `|F| >= 1` -> AVOA exploration (eqs 21/22);
@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use super::avoa::{self, BestVultures};
 use super::hho::{self, Dive};
-use super::{algorithm::probability, levy::Levy, Objective, Optimizer, ParamError, Rng, Swarm};
+use super::{Objective, Optimizer, ParamError, Rng, Swarm, algorithm::probability, levy::Levy};
 
 /// The hybrid's tunables: AVOA's for exploration and the choice of `R`, HHO's for the dives.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -43,7 +43,14 @@ pub struct HhoAvoaParams {
 
 impl Default for HhoAvoaParams {
     fn default() -> Self {
-        Self { p1: 0.6, alpha: 0.8, betha: 0.2, gamma: 2.5, beta: 1.5, clamp_dives: false }
+        Self {
+            p1: 0.6,
+            alpha: 0.8,
+            betha: 0.2,
+            gamma: 2.5,
+            beta: 1.5,
+            clamp_dives: false,
+        }
     }
 }
 
@@ -61,8 +68,16 @@ impl HhoAvoa {
     pub fn new(p: HhoAvoaParams) -> Result<Self, ParamError> {
         probability("p1", p.p1)?;
         avoa::check_roulette(p.alpha, p.betha, p.gamma)?;
-        let dive = Dive { levy: Levy::new(p.beta)?, clamp: p.clamp_dives };
-        Ok(Self { p, dive, bv: BestVultures::default(), explorations: 0 })
+        let dive = Dive {
+            levy: Levy::new(p.beta)?,
+            clamp: p.clamp_dives,
+        };
+        Ok(Self {
+            p,
+            dive,
+            bv: BestVultures::default(),
+            explorations: 0,
+        })
     }
 
     /// Agents that took AVOA's exploration (`|F| >= 1`) in the last step.
@@ -73,8 +88,16 @@ impl HhoAvoa {
 
 impl Default for HhoAvoa {
     fn default() -> Self {
-        let dive = Dive { levy: Levy::default(), clamp: false };
-        Self { p: HhoAvoaParams::default(), dive, bv: BestVultures::default(), explorations: 0 }
+        let dive = Dive {
+            levy: Levy::default(),
+            clamp: false,
+        };
+        Self {
+            p: HhoAvoaParams::default(),
+            dive,
+            bv: BestVultures::default(),
+            explorations: 0,
+        }
     }
 }
 

@@ -9,7 +9,7 @@
 
 use rand_distr::{Distribution, StandardNormal};
 
-use super::{algorithm::check, ParamError, Rng};
+use super::{ParamError, Rng, algorithm::check};
 
 /// A Lévy-stable step generator of index `beta`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,7 +22,10 @@ impl Levy {
     /// Steps of index `beta`, which must lie in (0, 2).
     pub fn new(beta: f64) -> Result<Self, ParamError> {
         check("beta", beta, beta > 0.0 && beta < 2.0, "in (0, 2)")?;
-        Ok(Self { beta, sigma: mantegna_sigma(beta) })
+        Ok(Self {
+            beta,
+            sigma: mantegna_sigma(beta),
+        })
     }
 
     /// Scale `sigma` of the numerator `u`.
@@ -46,7 +49,10 @@ impl Levy {
 impl Default for Levy {
     /// `beta = 1.5`, the value of both papers.
     fn default() -> Self {
-        Self { beta: 1.5, sigma: mantegna_sigma(1.5) }
+        Self {
+            beta: 1.5,
+            sigma: mantegna_sigma(1.5),
+        }
     }
 }
 
@@ -76,7 +82,10 @@ fn gamma(x: f64) -> f64 {
         return pi / ((pi * x).sin() * gamma(1.0 - x));
     }
     let x = x - 1.0;
-    let a = C[1..].iter().enumerate().fold(C[0], |a, (k, c)| a + c / (x + k as f64 + 1.0));
+    let a = C[1..]
+        .iter()
+        .enumerate()
+        .fold(C[0], |a, (k, c)| a + c / (x + k as f64 + 1.0));
     let t = x + G + 0.5;
     (2.0 * std::f64::consts::PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * a
 }

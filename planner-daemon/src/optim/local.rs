@@ -25,7 +25,13 @@ impl LocalScratch {
     /// Buffers for `dim`-dimensional problems, default step sizes.
     pub fn new(dim: usize) -> Self {
         let z = vec![0.0; dim];
-        Self { prev: z.clone(), trial: z.clone(), step: z, initial_step: 0.01, min_step: 1e-10 }
+        Self {
+            prev: z.clone(),
+            trial: z.clone(),
+            step: z,
+            initial_step: 0.01,
+            min_step: 1e-10,
+        }
     }
 }
 
@@ -33,7 +39,13 @@ impl LocalScratch {
 ///
 /// `x` and `fx` only ever change to a strictly better point, so `fx` never rises (a NaN
 /// `fx` is never improved upon). A `x` or scratch of the wrong length is left untouched.
-pub fn refine(f: &dyn Objective, x: &mut [f64], fx: &mut f64, max_evals: u64, sc: &mut LocalScratch) -> u64 {
+pub fn refine(
+    f: &dyn Objective,
+    x: &mut [f64],
+    fx: &mut f64,
+    max_evals: u64,
+    sc: &mut LocalScratch,
+) -> u64 {
     let d = f.dim();
     if x.len() != d || sc.trial.len() != d {
         return 0;
@@ -45,7 +57,11 @@ pub fn refine(f: &dyn Objective, x: &mut [f64], fx: &mut f64, max_evals: u64, sc
     for j in 0..d {
         sc.step[j] = sc.initial_step * range(j);
     }
-    let mut probe = Probe { f, evals: 0, max: max_evals };
+    let mut probe = Probe {
+        f,
+        evals: 0,
+        max: max_evals,
+    };
     loop {
         sc.trial.copy_from_slice(x);
         let mut ft = *fx;

@@ -20,6 +20,11 @@
 //! # Ok::<(), planner_daemon::optim::ParamError>(())
 //! ```
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "per-dimension loops mirror the `for j = 1:dim` of the original MATLAB codes"
+)]
+
 mod algorithm;
 pub mod avoa;
 #[cfg(test)]

@@ -19,7 +19,7 @@
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
-use super::{algorithm::positive, Objective, Optimizer, ParamError, Rng, Swarm};
+use super::{Objective, Optimizer, ParamError, Rng, Swarm, algorithm::positive};
 
 /// SCA's tunables; default from the paper and code.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -47,7 +47,11 @@ impl Sca {
     /// SCA with `p`, checked once.
     pub fn new(p: ScaParams) -> Result<Self, ParamError> {
         positive("a", p.a)?;
-        Ok(Self { p, destination: Vec::new(), destination_f: f64::INFINITY })
+        Ok(Self {
+            p,
+            destination: Vec::new(),
+            destination_f: f64::INFINITY,
+        })
     }
 
     /// The destination update: strictly better agents replace `P`.
@@ -61,7 +65,11 @@ impl Sca {
 
 impl Default for Sca {
     fn default() -> Self {
-        Self { p: ScaParams::default(), destination: Vec::new(), destination_f: f64::INFINITY }
+        Self {
+            p: ScaParams::default(),
+            destination: Vec::new(),
+            destination_f: f64::INFINITY,
+        }
     }
 }
 
@@ -118,7 +126,10 @@ mod tests {
         s.x.copy_from_slice(&[3.0, 0.0, 1.0, 1.0, -2.0, 0.0]);
         let mut sca = Sca::default();
         sca.init(&mut s, &f, &mut Rng::seed_from_u64(0));
-        assert_eq!((s.eval.evals(), sca.destination_f, &sca.destination[..]), (3, 2.0, &[1.0, 1.0][..]));
+        assert_eq!(
+            (s.eval.evals(), sca.destination_f, &sca.destination[..]),
+            (3, 2.0, &[1.0, 1.0][..])
+        );
     }
 
     #[test]

@@ -60,7 +60,10 @@ impl Evaluator {
 
     /// Whether every coordinate of `x` lies in `[lb, ub]`.
     pub fn contains(&self, x: &[f64]) -> bool {
-        x.iter().zip(&self.lb).zip(&self.ub).all(|((v, lo), hi)| lo <= v && v <= hi)
+        x.iter()
+            .zip(&self.lb)
+            .zip(&self.ub)
+            .all(|((v, lo), hi)| lo <= v && v <= hi)
     }
 
     /// Objective calls so far.
@@ -133,7 +136,13 @@ impl Swarm {
             tau: 0.0,
             t: 0,
             eval: Evaluator::new(f),
-            scratch: Scratch { mean: z(), y: z(), z: z(), levy: z(), prev: z() },
+            scratch: Scratch {
+                mean: z(),
+                y: z(),
+                z: z(),
+                levy: z(),
+                prev: z(),
+            },
         }
     }
 
@@ -207,7 +216,10 @@ mod tests {
         assert_eq!(e.cost(&f, &[100.0, 100.0]), 5000.0); // better and inside: taken
         e.cost(&f, &[100.0, 100.5]); // better, outside
         e.cost(&f, &[99.0, 99.0]); // inside, worse
-        assert_eq!((e.best_x(), e.best_f(), e.evals()), (&[100.0, 100.0][..], 5000.0, 5));
+        assert_eq!(
+            (e.best_x(), e.best_f(), e.evals()),
+            (&[100.0, 100.0][..], 5000.0, 5)
+        );
     }
 
     #[test]

@@ -65,7 +65,10 @@ impl Objective for Rastrigin {
     }
     fn cost(&self, x: &[f64]) -> f64 {
         let tau = std::f64::consts::TAU;
-        10.0 * x.len() as f64 + x.iter().map(|v| v * v - 10.0 * (tau * v).cos()).sum::<f64>()
+        10.0 * x.len() as f64
+            + x.iter()
+                .map(|v| v * v - 10.0 * (tau * v).cos())
+                .sum::<f64>()
     }
 }
 
@@ -94,7 +97,9 @@ impl Objective for Rosenbrock {
         30.0
     }
     fn cost(&self, x: &[f64]) -> f64 {
-        x.windows(2).map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (w[0] - 1.0).powi(2)).sum()
+        x.windows(2)
+            .map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (w[0] - 1.0).powi(2))
+            .sum()
     }
 }
 

@@ -15,7 +15,7 @@
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
-use super::{algorithm::positive, Objective, Optimizer, ParamError, Rng, Swarm};
+use super::{Objective, Optimizer, ParamError, Rng, Swarm, algorithm::positive};
 
 /// WOA's tunables; default from the paper and code.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -43,13 +43,21 @@ impl Woa {
     /// WOA with `p`, checked once.
     pub fn new(p: WoaParams) -> Result<Self, ParamError> {
         positive("b", p.b)?;
-        Ok(Self { p, leader: Vec::new(), leader_f: f64::INFINITY })
+        Ok(Self {
+            p,
+            leader: Vec::new(),
+            leader_f: f64::INFINITY,
+        })
     }
 }
 
 impl Default for Woa {
     fn default() -> Self {
-        Self { p: WoaParams::default(), leader: Vec::new(), leader_f: f64::INFINITY }
+        Self {
+            p: WoaParams::default(),
+            leader: Vec::new(),
+            leader_f: f64::INFINITY,
+        }
     }
 }
 

@@ -1,0 +1,48 @@
+//! One `step` of each optimizer at N = 100 on the 6-D Rastrigin function (the lead adds a
+//! path-cost variant). `tau` sweeps [0, 1) over 100 steps and then starts again, so the
+//! figure is the average over a run's phases (exploration early, besiege and dives late).
+//! Run: `cargo bench -p planner-daemon --bench optimizers -- --warm-up-time 1 --measurement-time 3`;
+//! medians in `target/criterion/step/<alg>/new/estimates.json`.
+
+#![allow(missing_docs)] // criterion_group! generates an undocumented `pub fn benches`
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use planner_daemon::optim::testfns::Rastrigin;
+use planner_daemon::optim::{Algorithm, Rng, Swarm, build, local};
+use rand::SeedableRng;
+
+fn step(c: &mut Criterion) {
+    let f = Rastrigin::new(6);
+    let mut group = c.benchmark_group("step");
+    for alg in Algorithm::ALL {
+        let mut opt = build(alg);
+        let mut rng = Rng::seed_from_u64(1);
+        let mut s = Swarm::new(&f, 100);
+        (0..s.n).for_each(|i| s.place_uniform(i, &mut rng));
+        opt.init(&mut s, &f, &mut rng);
+        let mut t = 0usize;
+        group.bench_function(BenchmarkId::from_parameter(alg), |b| {
+            b.iter(|| {
+                (s.t, s.tau) = (t, (t % 100) as f64 / 100.0);
+                opt.step(&mut s, &f, &mut rng);
+                t += 1;
+            })
+        });
+    }
+    group.finish();
+}
+
+fn refine(c: &mut Criterion) {
+    let f = Rastrigin::new(6);
+    let mut scratch = local::LocalScratch::new(6);
+    c.bench_function("local/refine_500_evals", |b| {
+        b.iter(|| {
+            let mut x = [0.31, -0.42, 0.25, 0.11, -0.29, 0.07];
+            let mut fx = planner_daemon::optim::Objective::cost(&f, &x);
+            local::refine(&f, &mut x, &mut fx, 500, &mut scratch)
+        })
+    });
+}
+
+criterion_group!(benches, step, refine);
+criterion_main!(benches);
