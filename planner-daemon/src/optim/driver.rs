@@ -69,7 +69,8 @@ pub struct Outcome {
     pub iterations: usize,
     /// Wall-clock duration of the run.
     pub elapsed: Duration,
-    /// One point per iteration.
+    /// One point per iteration (preallocated for up to 65 536 iterations; grows beyond,
+    /// outside the step).
     pub convergence: Vec<ConvergencePoint>,
     /// Final population, clamped, with `best_x` as agent 0: ready for [`Init::Population`].
     pub population: Vec<Vec<f64>>,
@@ -104,8 +105,8 @@ pub fn minimize_observed(
     place(&mut s, init, rng);
     opt.init(&mut s, f, rng);
     let mut convergence = Vec::with_capacity(match budget {
-        Budget::Iterations(t) => t.min(1 << 20),
-        Budget::Evaluations(m) => (m / s.n as u64 + 2).min(1 << 20) as usize,
+        Budget::Iterations(t) => t.min(1 << 16),
+        Budget::Evaluations(m) => (m / s.n as u64 + 2).min(1 << 16) as usize,
         Budget::Time(_) => 4096,
     });
     let stop = loop {
