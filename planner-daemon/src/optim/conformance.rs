@@ -1,5 +1,5 @@
 //! The contract every optimizer keeps, written once and instantiated for all six at the
-//! bottom (one line each, iceoryx2's instantiate-per-implementation habit).
+//! bottom, one line each (written once, instantiated per implementation).
 
 use std::time::Duration;
 
