@@ -1,5 +1,5 @@
 //! The contract every optimizer keeps, written once and instantiated for all six at the
-//! bottom, one line each (written once, instantiated per implementation).
+//! bottom, one line each.
 
 use std::time::Duration;
 
