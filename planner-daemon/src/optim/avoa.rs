@@ -153,6 +153,7 @@ pub(crate) fn exploration(s: &mut Swarm, i: usize, r: &[f64], f_sat: f64, p1: f6
 }
 
 /// Exploitation (|F| < 1), the branch structure of `exploitation.m`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn exploitation(
     s: &mut Swarm,
     i: usize,
@@ -237,7 +238,7 @@ pub(crate) fn guard_non_finite(s: &mut Swarm, i: usize) {
 }
 
 /// African Vultures Optimization Algorithm.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Avoa {
     p: AvoaParams,
     levy: Levy,
@@ -256,16 +257,6 @@ impl Avoa {
             levy: Levy::new(p.beta)?,
             bv: BestVultures::default(),
         })
-    }
-}
-
-impl Default for Avoa {
-    fn default() -> Self {
-        Self {
-            p: AvoaParams::default(),
-            levy: Levy::default(),
-            bv: BestVultures::default(),
-        }
     }
 }
 

@@ -1,5 +1,5 @@
 //! The contract every optimizer keeps, written once and instantiated for all six at the
-//! bottom (one line each, iceoryx2's instantiate-per-implementation habit).
+//! bottom, one line each.
 
 use std::time::Duration;
 
@@ -242,8 +242,15 @@ macro_rules! conformance {
     };
 }
 
-conformance!(hybrid, HhoAvoa::default(), sphere_tol = 1e-3);
-conformance!(hho, Hho::default(), sphere_tol = 1e-3);
+// Sphere tolerances (seed 5, 30 agents, 300 iterations): the worst best cost over seeds 0..20
+// measured in release was hybrid 7.5e-41, HHO 3.2e-59, AVOA 1.2e-169, WOA 9.1e-43,
+// GWO 6.1e-32, SCA 9.8e-5. Each tolerance sits >= 10 orders of magnitude above that worst case
+// (SCA, whose amplitude decays linearly and converges far more slowly: 100x), so it flags a
+// broken operator, not an unlucky seed. The sphere's optimum is the origin, which these
+// methods are known to favour; on a sphere shifted to 37.3 the same budget gives medians of
+// 2e-1 (hybrid), 3e-2 (HHO), 2e-7 (AVOA), 5 (WOA), 5e-2 (GWO), 2e3 (SCA).
+conformance!(hybrid, HhoAvoa::default(), sphere_tol = 1e-30);
+conformance!(hho, Hho::default(), sphere_tol = 1e-40);
 conformance!(
     hho_clamped_dives,
     Hho::new(HhoParams {
@@ -251,9 +258,9 @@ conformance!(
         ..HhoParams::default()
     })
     .unwrap(),
-    sphere_tol = 1e-3
+    sphere_tol = 1e-40
 );
-conformance!(avoa, Avoa::default(), sphere_tol = 1e-3);
-conformance!(woa, Woa::default(), sphere_tol = 1e-3);
-conformance!(gwo, Gwo::default(), sphere_tol = 1e-3);
-conformance!(sca, Sca::default(), sphere_tol = 1e-3);
+conformance!(avoa, Avoa::default(), sphere_tol = 1e-100);
+conformance!(woa, Woa::default(), sphere_tol = 1e-30);
+conformance!(gwo, Gwo::default(), sphere_tol = 1e-20);
+conformance!(sca, Sca::default(), sphere_tol = 1e-2);

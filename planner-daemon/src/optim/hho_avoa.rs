@@ -6,7 +6,7 @@
 //! algorithm seamlessly transitions to the HHO strategy for local exploitation".
 //!
 //! The "recommended reading" of Algorithm 3 (notes §9 items 16-19, §11), composed from the
-//! [`avoa`](super::avoa) and [`hho`](super::hho) phase functions, none copied:
+//! [`avoa`] and [`hho`] phase functions, none copied:
 //! ONE population (Alg 3 initialises hawks too but never uses them); each iteration
 //! evaluates every agent and updates the AVOA memories BV1/BV2; draws AVOA's per-iteration
 //! starvation term; then per agent `F` and `R`: `|F| >= 1` -> AVOA exploration (eqs 21/22);
