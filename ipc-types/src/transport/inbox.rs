@@ -68,6 +68,14 @@ impl<T: Message> Inbox<T> {
     /// The listener is drained first, so a sample that arrives during the call is either
     /// returned now or announced by a notification that wakes the WaitSet again.
     pub fn drain_latest(&self) -> Option<T> {
+        let mut latest = None;
+        self.drain(|sample| latest = Some(*sample));
+        latest
+    }
+
+    /// Like [`Inbox::drain_latest`], but hands every queued sample, oldest first, to `f`
+    /// (for observers that must see each message, not only the newest). Returns how many.
+    pub fn drain(&self, mut f: impl FnMut(&T)) -> usize {
         let died = Cell::new(false);
         let drained = self.listener.try_wait(|activation| {
             if activation.id == EventId::new(EVENT_PUBLISHER_DEAD) {
@@ -80,11 +88,12 @@ impl<T: Message> Inbox<T> {
         if died.get() {
             self.publisher_died.set(true);
         }
-        let mut latest = None;
+        let mut count = 0;
         loop {
             match self.subscriber.receive() {
                 Ok(Some(sample)) => {
-                    latest = Some(*sample.payload());
+                    f(sample.payload());
+                    count += 1;
                     self.received.set(self.received.get() + 1);
                 }
                 Ok(None) => break,
@@ -94,7 +103,7 @@ impl<T: Message> Inbox<T> {
                 }
             }
         }
-        latest
+        count
     }
 
     /// Samples received so far (including the ones `drain_latest` skipped as not newest).

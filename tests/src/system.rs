@@ -1,0 +1,137 @@
+//! The three daemons as child processes of one namespace and iceoryx2 domain.
+
+use std::path::PathBuf;
+use std::process::{Command, ExitStatus};
+use std::time::{Duration, Instant};
+
+use anyhow::{Result, bail};
+
+use crate::proc::{Proc, bin, describe};
+
+/// How to start the system.
+#[derive(Debug, Clone)]
+pub struct SystemConfig {
+    /// Scenario file given to every daemon.
+    pub scenario: PathBuf,
+    /// Service namespace.
+    pub namespace: String,
+    /// iceoryx2 prefix (domain); `None` = environment or iceoryx2's default.
+    pub prefix: Option<String>,
+    /// Seed of the feed's obstacle motion and the planner's optimizer.
+    pub seed: u64,
+    /// Planner time budget (ms).
+    pub budget_ms: f64,
+    /// Extra arguments per daemon: feed, planner, sim.
+    pub extra: [Vec<String>; 3],
+    /// Echo the children's output to our stderr.
+    pub echo: bool,
+    /// How long each daemon may take to say "ready".
+    pub ready_timeout: Duration,
+}
+
+impl SystemConfig {
+    /// Defaults for `scenario` in `namespace`.
+    pub fn new(scenario: PathBuf, namespace: &str) -> Self {
+        Self {
+            scenario,
+            namespace: namespace.to_string(),
+            prefix: None,
+            seed: 0,
+            budget_ms: 50.0,
+            extra: Default::default(),
+            echo: false,
+            ready_timeout: Duration::from_secs(20),
+        }
+    }
+
+    /// The command line of daemon `index` (0 feed, 1 planner, 2 sim).
+    pub fn command(&self, index: usize) -> Command {
+        let name = crate::proc::DAEMONS[index].0;
+        let mut cmd = Command::new(bin(name));
+        cmd.arg("--scenario")
+            .arg(&self.scenario)
+            .args(["--namespace", &self.namespace]);
+        if let Some(p) = &self.prefix {
+            cmd.args(["--iox-prefix", p]);
+        }
+        match index {
+            0 => {
+                cmd.args(["--seed", &self.seed.to_string()]);
+            }
+            1 => {
+                cmd.args(["--seed", &self.seed.to_string()]);
+                cmd.args(["--budget-ms", &self.budget_ms.to_string()]);
+            }
+            _ => {}
+        }
+        cmd.args(&self.extra[index]);
+        cmd
+    }
+}
+
+/// The running daemons; dropping it terminates and reaps them.
+pub struct System {
+    /// feed, planner, sim.
+    pub procs: Vec<Proc>,
+    cfg: SystemConfig,
+}
+
+impl System {
+    /// Starts the feed, the planner and the simulator, and waits until each said "ready".
+    pub fn start(cfg: &SystemConfig) -> Result<System> {
+        let mut sys = System {
+            procs: Vec::with_capacity(3),
+            cfg: cfg.clone(),
+        };
+        for i in 0..3 {
+            sys.spawn(i)?;
+        }
+        Ok(sys)
+    }
+
+    /// (Re)starts daemon `index` and waits for its "ready" line.
+    pub fn spawn(&mut self, index: usize) -> Result<()> {
+        let name = crate::proc::DAEMONS[index].0;
+        let proc = Proc::spawn(name, self.cfg.command(index), self.cfg.echo)?;
+        let deadline = Instant::now() + self.cfg.ready_timeout;
+        let proc = if index < self.procs.len() {
+            self.procs[index] = proc;
+            &mut self.procs[index]
+        } else {
+            self.procs.push(proc);
+            self.procs.last_mut().expect("just pushed")
+        };
+        while Instant::now() < deadline {
+            if proc.wait_for_line("ready", Duration::from_millis(50)) {
+                return Ok(());
+            }
+            if let Some(s) = proc.try_status() {
+                let out = proc.output();
+                let last = out.last().cloned().unwrap_or_default();
+                bail!("{name} exited at start-up ({}): {last}", describe(s));
+            }
+        }
+        bail!(
+            "{name} did not say ready within {:?}",
+            self.cfg.ready_timeout
+        )
+    }
+
+    /// The first daemon that has exited, with how.
+    pub fn exited(&mut self) -> Option<(String, ExitStatus)> {
+        self.procs
+            .iter_mut()
+            .find_map(|p| p.try_status().map(|s| (p.name().to_string(), s)))
+    }
+
+    /// SIGTERM to all, reap each within `timeout`: (name, exit status).
+    pub fn stop(&mut self, timeout: Duration) -> Vec<(String, ExitStatus)> {
+        for p in &self.procs {
+            p.signal(libc::SIGTERM);
+        }
+        self.procs
+            .iter_mut()
+            .map(|p| (p.name().to_string(), p.terminate(timeout)))
+            .collect()
+    }
+}
