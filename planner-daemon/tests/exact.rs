@@ -1,5 +1,6 @@
 //! The exact shortest path among discs: closed forms, hand-derived values, symmetries, an
 //! independent grid-graph upper bound, the homotopy alternatives, and property tests.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] functions
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;

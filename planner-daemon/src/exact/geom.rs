@@ -16,6 +16,7 @@ pub(crate) struct Circle {
 }
 
 impl Circle {
+    #[cfg(test)]
     /// The point of the circle at polar angle `theta`.
     pub fn at(&self, theta: f64) -> Point2 {
         Point2::new(
@@ -35,10 +36,21 @@ pub(crate) struct Wall {
     pub angle: f64,
 }
 
-/// `a` reduced to `[0, 2 pi)`.
+/// `a` reduced to `[0, 2 pi)` (cheap for `a` in `[-2 pi, 4 pi)`).
 pub(crate) fn norm_angle(a: f64) -> f64 {
-    let t = a.rem_euclid(TAU);
-    if t >= TAU { 0.0 } else { t }
+    let t = if a < 0.0 {
+        a + TAU
+    } else if a >= TAU {
+        a - TAU
+    } else {
+        return a;
+    };
+    if (0.0..TAU).contains(&t) {
+        t
+    } else {
+        let t = a.rem_euclid(TAU);
+        if t >= TAU { 0.0 } else { t }
+    }
 }
 
 /// Counter-clockwise turn from angle `from` to angle `to`, in `[0, 2 pi)`.
@@ -51,36 +63,73 @@ pub(crate) fn angle_of(c: Point2, p: Point2) -> f64 {
     norm_angle((p.y - c.y).atan2(p.x - c.x))
 }
 
-/// The common tangents of two circles as pairs of polar angles (of the tangent point on `a`,
-/// on `b`): two outer ones when neither circle contains the other, two inner ones when they
-/// are disjoint, one segment when both are points. Returns how many were written.
-pub(crate) fn common_tangents(a: Circle, b: Circle, out: &mut [(f64, f64); 4]) -> usize {
+/// Euclidean distance (plain `sqrt`, faster than `hypot` on the hot path).
+pub(crate) fn dist(a: Point2, b: Point2) -> f64 {
+    let (dx, dy) = (a.x - b.x, a.y - b.y);
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// One common tangent: polar angle and point of its tangent point on each circle.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Tangent {
+    pub ta: f64,
+    pub pa: Point2,
+    pub tb: f64,
+    pub pb: Point2,
+}
+
+/// The common tangents of two circles: two outer ones when neither circle contains the
+/// other, two inner ones when they are disjoint, one segment when both are points.
+/// Returns how many were written. Points come from rotating the centre line (no sin/cos).
+pub(crate) fn common_tangents(a: Circle, b: Circle, out: &mut [Tangent; 4]) -> usize {
     let (dx, dy) = (b.c.x - a.c.x, b.c.y - a.c.y);
-    let d = dx.hypot(dy);
+    let d = (dx * dx + dy * dy).sqrt();
     if d == 0.0 {
         return 0;
     }
-    let phi = dy.atan2(dx);
     if a.r == 0.0 && b.r == 0.0 {
-        out[0] = (0.0, 0.0);
+        out[0] = Tangent {
+            ta: 0.0,
+            pa: a.c,
+            tb: 0.0,
+            pb: b.c,
+        };
         return 1;
     }
+    let (ex, ey) = (dx / d, dy / d);
+    let phi = dy.atan2(dx);
+    let on = |c: Circle, r: f64, nx: f64, ny: f64| Point2::new(c.c.x + r * nx, c.c.y + r * ny);
     let mut n = 0;
     let outer = (a.r - b.r) / d;
     if outer.abs() < 1.0 {
         let alpha = outer.acos();
+        let sin = (1.0 - outer * outer).sqrt();
         for s in [1.0, -1.0] {
+            let (nx, ny) = (ex * outer - s * ey * sin, ey * outer + s * ex * sin);
             let t = norm_angle(phi + s * alpha);
-            out[n] = (t, t);
+            out[n] = Tangent {
+                ta: t,
+                pa: on(a, a.r, nx, ny),
+                tb: t,
+                pb: on(b, b.r, nx, ny),
+            };
             n += 1;
         }
     }
     let inner = (a.r + b.r) / d;
     if a.r > 0.0 && b.r > 0.0 && inner <= 1.0 {
         let beta = inner.acos();
+        let sin = (1.0 - inner * inner).sqrt();
         for s in [1.0, -1.0] {
+            let (nx, ny) = (ex * inner - s * ey * sin, ey * inner + s * ex * sin);
             let t = norm_angle(phi + s * beta);
-            out[n] = (t, norm_angle(t + std::f64::consts::PI));
+            let tb = norm_angle(t + std::f64::consts::PI);
+            out[n] = Tangent {
+                ta: t,
+                pa: on(a, a.r, nx, ny),
+                tb,
+                pb: on(b, -b.r, nx, ny),
+            };
             n += 1;
         }
     }
@@ -99,7 +148,7 @@ pub(crate) enum Cut {
 
 /// The part of circle `a` that lies inside disc `b`.
 pub(crate) fn circle_cut(a: Circle, b: Circle) -> Cut {
-    let d = a.c.dist(b.c);
+    let d = dist(a.c, b.c);
     if d + a.r <= b.r {
         return Cut::Swallowed;
     }
@@ -197,10 +246,11 @@ mod tests {
             c: Point2::new(5.0, 1.0),
             r: 2.0,
         };
-        let mut out = [(0.0, 0.0); 4];
+        let mut out = [Tangent::default(); 4];
         assert_eq!(common_tangents(a, b, &mut out), 4);
-        for &(ta, tb) in &out {
-            let (p, q) = (a.at(ta), b.at(tb));
+        for t in &out {
+            let (ta, tb, p, q) = (t.ta, t.tb, t.pa, t.pb);
+            assert!(p.dist(a.at(ta)) < 1e-14 && q.dist(b.at(tb)) < 1e-14);
             // the segment direction is perpendicular to both radii
             let (ux, uy) = (q.x - p.x, q.y - p.y);
             assert!((ux * ta.cos() + uy * ta.sin()).abs() < 1e-12);
@@ -218,7 +268,7 @@ mod tests {
             c: Point2::new(1.0, 0.0),
             r: 1.0,
         };
-        let mut out = [(0.0, 0.0); 4];
+        let mut out = [Tangent::default(); 4];
         assert_eq!(common_tangents(a, b, &mut out), 2);
         match circle_cut(a, b) {
             Cut::Between(lo, hi) => {

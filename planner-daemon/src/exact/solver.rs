@@ -20,8 +20,8 @@ use std::collections::BinaryHeap;
 use ipc_types::{Disc, Point2};
 
 use super::geom::{
-    Circle, Cut, Wall, ccw_delta, circle_cut, common_tangents, segment_clears, segment_hits_wall,
-    wall_cuts,
+    Circle, Cut, Tangent, Wall, ccw_delta, circle_cut, common_tangents, dist, segment_clears,
+    segment_hits_wall, wall_cuts,
 };
 use super::path::{Piece, ShortestPath};
 
@@ -92,6 +92,10 @@ pub struct ExactSolver {
     active: Vec<bool>,
     swallowed: Vec<bool>,
     cuts: Vec<f64>,
+    order: Vec<(f64, u32)>,
+    /// The discs sorted by centre x, with their circle index, for the segment tests.
+    by_x: Vec<(Circle, u32)>,
+    max_r: f64,
     heap: BinaryHeap<Entry>,
     trail: Vec<u32>,
     /// Discs the last path touched, with the polar angle of the middle of its contact.
@@ -133,7 +137,7 @@ impl ExactSolver {
             node.g = 0.0;
             node.via = Via::Source;
             self.heap.push(Entry {
-                f: node.p.dist(goal),
+                f: dist(node.p, goal),
                 node: i as u32,
             });
         }
@@ -155,7 +159,7 @@ impl ExactSolver {
             }
             let v = self.nodes[ui].partner;
             if !self.nodes[v as usize].closed && self.segment_free(u, v) {
-                let len = self.nodes[ui].p.dist(self.nodes[v as usize].p);
+                let len = dist(self.nodes[ui].p, self.nodes[v as usize].p);
                 self.relax(u, v, len, Via::Segment, goal);
             }
         }
@@ -170,6 +174,12 @@ impl ExactSolver {
             c: d.centre(),
             r: d.r,
         }));
+        self.by_x.clear();
+        self.by_x
+            .extend(self.circles.iter().zip(0..).skip(2).map(|(c, k)| (*c, k)));
+        self.by_x
+            .sort_unstable_by(|a, b| a.0.c.x.total_cmp(&b.0.c.x));
+        self.max_r = discs.iter().map(|d| d.r).fold(0.0, f64::max);
         let n = self.circles.len();
         if self.on_circle.len() < n {
             self.on_circle.resize_with(n, Vec::new);
@@ -187,12 +197,12 @@ impl ExactSolver {
     /// Adds the nodes of every common tangent of circles `i` and `j`.
     fn add_tangents(&mut self, i: usize, j: usize) {
         let (a, b) = (self.circles[i], self.circles[j]);
-        let mut tangents = [(0.0, 0.0); 4];
+        let mut tangents = [Tangent::default(); 4];
         let n = common_tangents(a, b, &mut tangents);
-        for &(ta, tb) in &tangents[..n] {
+        for t in &tangents[..n] {
             let (na, nb) = (self.nodes.len() as u32, self.nodes.len() as u32 + 1);
-            self.push_node(a.at(ta), ta, i, nb);
-            self.push_node(b.at(tb), tb, j, na);
+            self.push_node(t.pa, t.ta, i, nb);
+            self.push_node(t.pb, t.tb, j, na);
         }
     }
 
@@ -248,7 +258,12 @@ impl ExactSolver {
         self.cuts.sort_unstable_by(f64::total_cmp);
         let mut list = std::mem::take(&mut self.on_circle[ci]);
         let nodes = &mut self.nodes;
-        list.sort_unstable_by(|&x, &y| nodes[x as usize].angle.total_cmp(&nodes[y as usize].angle));
+        self.order.clear();
+        self.order
+            .extend(list.iter().map(|&id| (nodes[id as usize].angle, id)));
+        self.order.sort_unstable_by_key(|o| o.0.to_bits()); // angles are >= 0
+        list.clear();
+        list.extend(self.order.iter().map(|o| o.1));
         let m = list.len();
         for (pos, &id) in list.iter().enumerate() {
             let from = nodes[id as usize].angle;
@@ -300,22 +315,24 @@ impl ExactSolver {
             node.prev = u;
             node.via = via;
             self.heap.push(Entry {
-                f: g + node.p.dist(goal),
+                f: g + dist(node.p, goal),
                 node: v,
             });
         }
     }
 
+    /// The segment between nodes `u` and `v` keeps clear of every other disc and every wall.
+    /// Only discs whose centre x lies within the largest radius of the segment's x-range
+    /// are tested (binary search in `by_x`).
     fn segment_free(&self, u: u32, v: u32) -> bool {
         let (nu, nv) = (&self.nodes[u as usize], &self.nodes[v as usize]);
         let (a, b) = (nu.p, nv.p);
-        let (cu, cv) = (nu.circle as usize, nv.circle as usize);
-        let discs_clear = self
-            .circles
+        let (x0, x1) = (a.x.min(b.x) - self.max_r, a.x.max(b.x) + self.max_r);
+        let first = self.by_x.partition_point(|d| d.0.c.x < x0);
+        let discs_clear = self.by_x[first..]
             .iter()
-            .enumerate()
-            .skip(2)
-            .all(|(k, c)| k == cu || k == cv || segment_clears(a, b, c.c, c.r));
+            .take_while(|d| d.0.c.x <= x1)
+            .all(|&(c, k)| k == nu.circle || k == nv.circle || segment_clears(a, b, c.c, c.r));
         discs_clear && !self.walls.iter().any(|w| segment_hits_wall(a, b, w))
     }
 
