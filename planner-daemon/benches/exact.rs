@@ -1,6 +1,7 @@
 //! Exact shortest path: the paper-static scene, and seeded random fields of 16 and 64
 //! discs (r in [0.3, 1.3] m, 20 x 20 m, start (0, 0), goal (20, 20)), non-overlapping and
-//! overlapping; plus the homotopy alternatives (k = 4) on the paper scene.
+//! overlapping; plus the homotopy alternatives (k = 4) on the paper scene and one
+//! 64-disc field.
 #![allow(missing_docs)] // criterion_group! defines an undocumented pub fn
 
 use std::hint::black_box;
@@ -68,6 +69,11 @@ fn bench_exact(c: &mut Criterion) {
                     }
                 })
             });
+            if n == 64 && !overlap {
+                c.bench_function("exact/64-disjoint-alternatives-k4", |b| {
+                    b.iter(|| solver.alternatives(START, GOAL, black_box(&fields[0]), 4))
+                });
+            }
         }
     }
 }

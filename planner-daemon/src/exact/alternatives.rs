@@ -2,7 +2,7 @@
 //!
 //! Method (a best-first search over "walls", in the spirit of Lawler/Yen): the first route
 //! is the shortest path. Popping a route `P` found under a set of walls, for every disc `i`
-//! without a wall yet (nearest to `P` first, at most `2k` of them) we solve again with one
+//! without a wall yet (nearest to `P` first, at most `k + 1` of them) we solve again with one
 //! more wall: the half-line that leaves disc `i` radially through the point of `P` nearest
 //! to it (the middle of the contact when `P` touches it). `P` crosses that wall, so the new
 //! route passes disc `i` on the other side. A wall adds no convex corner to the free space,
@@ -22,7 +22,7 @@ use super::path::{Piece, ShortestPath};
 use super::{ExactError, ExactSolver, validate};
 
 /// Most graph solves per requested route.
-pub const SOLVES_PER_ROUTE: usize = 6;
+pub const SOLVES_PER_ROUTE: usize = 4;
 
 /// A route found under a set of walls, waiting to be kept and expanded.
 struct Candidate {
@@ -65,7 +65,7 @@ impl ExactSolver {
             // A repeated class is not kept, but its walls differ, so it is still expanded.
             if kept.len() + usize::from(new_class) < k {
                 let sides = sides(&cand, discs);
-                for &(_, disc, angle) in sides.iter().take(2 * k) {
+                for &(_, disc, angle) in sides.iter().take(k + 1) {
                     if solves >= SOLVES_PER_ROUTE * k {
                         break;
                     }
