@@ -214,6 +214,23 @@ fn single_disc_closed_form_spec_8() {
 }
 
 #[test]
+fn start_and_goal_on_a_boundary() {
+    // the goal on the far side of the disc: tangent, then the arc down to it
+    let discs = [Disc::new(5.0, 0.0, 1.0)];
+    let (s, g) = (p(0.0, 0.0), p(6.0, 0.0));
+    let path = solve(s, g, &discs);
+    let hand = 24f64.sqrt() + (PI - 0.2f64.acos());
+    assert!(
+        (path.length - hand).abs() < 1e-9,
+        "{} vs {hand}",
+        path.length
+    );
+    assert_valid(&path, s, g, &discs);
+    let back = solve(g, s, &discs);
+    assert!((back.length - hand).abs() < 1e-9);
+}
+
+#[test]
 fn no_obstacles_is_the_straight_line() {
     let (s, g) = (p(-1.0, 2.0), p(3.0, 5.0));
     let path = solve(s, g, &[]);

@@ -101,10 +101,16 @@ pub(crate) fn common_tangents(a: Circle, b: Circle, out: &mut [Tangent; 4]) -> u
     let on = |c: Circle, r: f64, nx: f64, ny: f64| Point2::new(c.c.x + r * nx, c.c.y + r * ny);
     let mut n = 0;
     let outer = (a.r - b.r) / d;
-    if outer.abs() < 1.0 {
+    // a point on the other circle: one tangent, touching at the point itself
+    let on_circle = (a.r == 0.0 || b.r == 0.0) && outer.abs() == 1.0;
+    if outer.abs() < 1.0 || on_circle {
         let alpha = outer.acos();
         let sin = (1.0 - outer * outer).sqrt();
-        for s in [1.0, -1.0] {
+        for s in if on_circle {
+            &[1.0][..]
+        } else {
+            &[1.0, -1.0][..]
+        } {
             let (nx, ny) = (ex * outer - s * ey * sin, ey * outer + s * ex * sin);
             let t = norm_angle(phi + s * alpha);
             out[n] = Tangent {
