@@ -117,16 +117,16 @@ impl ExactSolver {
         discs: &[Disc],
     ) -> Option<ShortestPath> {
         self.reset(start, goal, discs);
-        self.active[0] = true;
-        for j in 1..self.circles.len() {
-            self.add_tangents(0, j);
-        }
         if start == goal {
             let pieces = vec![Piece::Segment { a: start, b: goal }];
             return Some(ShortestPath {
                 length: 0.0,
                 pieces,
             });
+        }
+        self.active[0] = true;
+        for j in 1..self.circles.len() {
+            self.add_tangents(0, j);
         }
         for (i, node) in self
             .nodes
