@@ -71,7 +71,12 @@ pub fn path_histograms(record: &Record) -> (Histogram<u64>, Histogram<u64>) {
 }
 
 /// Builds the summary from what was observed.
-pub fn summarise(record: &Record, reason: String, namespace: &str, exits: Vec<(String, String)>) -> Summary {
+pub fn summarise(
+    record: &Record,
+    reason: String,
+    namespace: &str,
+    exits: Vec<(String, String)>,
+) -> Summary {
     let (planning, latency) = path_histograms(record);
     let q = |h: &Histogram<u64>, p: f64| ms(h, p) * 1e3;
     let state = record.last_state;
@@ -152,10 +157,9 @@ fn status_line(rec: &Record, elapsed: Duration, tty: bool) {
     let dist = rec
         .distance_to_goal()
         .map_or("-".to_string(), |d| format!("{d:.2} m"));
-    let last = rec
-        .paths
-        .last()
-        .map_or("-".to_string(), |p| format!("{:.1} ms", p.msg.planning_ns as f64 * 1e-6));
+    let last = rec.paths.last().map_or("-".to_string(), |p| {
+        format!("{:.1} ms", p.msg.planning_ns as f64 * 1e-6)
+    });
     let line = format!(
         "t {:5.1} s | to goal {dist:>8} | replans {:4} | last plan {last:>8} | collisions {}",
         elapsed.as_secs_f64(),

@@ -11,6 +11,7 @@ use std::time::Duration;
 use anyhow::{Context, Result};
 use hdrhistogram::Histogram;
 use iceoryx2::prelude::*;
+use iceoryx2::waitset::WaitSetRunResult;
 use ipc_types::transport::{Inbox, Topic, iceoryx_config, open_node};
 use ipc_types::{
     Goal, Message, ObstacleSnapshot, PlannedPath, Point2, ROBOT_REACHED, ROBOT_STOPPED_NO_PATH,
@@ -81,7 +82,8 @@ pub struct Record {
 
 impl Record {
     fn new() -> Self {
-        let hist = || Histogram::<u64>::new_with_bounds(1, 60_000_000_000, 3).expect("valid bounds");
+        let hist =
+            || Histogram::<u64>::new_with_bounds(1, 60_000_000_000, 3).expect("valid bounds");
         Record {
             snapshots: Vec::new(),
             paths: Vec::new(),
@@ -138,7 +140,10 @@ impl Record {
         let _ = self
             .hop_path
             .record(now.saturating_sub(m.header.stamp_ns).max(1));
-        self.paths.push(PathSeen { msg: *m, recv_ns: now });
+        self.paths.push(PathSeen {
+            msg: *m,
+            recv_ns: now,
+        });
     }
 
     fn on_state(&mut self, m: &RobotState, now: u64) {
@@ -177,7 +182,10 @@ pub struct Control {
 impl Control {
     /// Publishes a new goal (a new trip); returns its sequence number.
     pub fn send_goal(&mut self, p: Point2) -> Result<u64> {
-        let topic = self.goal.as_mut().context("this observer does not publish goals")?;
+        let topic = self
+            .goal
+            .as_mut()
+            .context("this observer does not publish goals")?;
         let header = topic.next_header();
         let seq = header.seq;
         topic
@@ -243,7 +251,6 @@ pub fn observe(
     let _g3 = waitset.attach_notification(states.listener())?;
     let tick = waitset.attach_interval(cfg.tick)?;
     let mut record = Record::new();
-    let mut done = false;
     let result = waitset
         .wait_and_process(|id| {
             let now = now_ns();
@@ -253,7 +260,6 @@ pub fn observe(
             if id.has_event_from(&tick) {
                 control.refresh();
                 if on_tick(&mut record, &mut control).is_break() {
-                    done = true;
                     return CallbackProgression::Stop;
                 }
             }
@@ -263,7 +269,6 @@ pub fn observe(
     let ended = match result {
         WaitSetRunResult::Interrupt => Ended::Interrupted,
         WaitSetRunResult::TerminationRequest => Ended::Terminated,
-        _ if done => Ended::Done,
         _ => Ended::Done,
     };
     Ok((record, ended))

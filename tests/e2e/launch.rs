@@ -1,0 +1,45 @@
+//! The README's launch command, as a user runs it.
+
+use std::process::Command;
+
+use harness::proc::{Proc, bin, unique_name};
+
+use crate::support::scenario;
+
+#[test]
+fn launch_json_summary_on_static_scenario() {
+    let mut cmd = Command::new(bin("launch"));
+    cmd.arg("--scenario")
+        .arg(scenario("paper-static.toml"))
+        .args(["--json", "--timeout-s", "60"])
+        .args(["--namespace", &unique_name("e2e_launch")])
+        .args(["--iox-prefix", &unique_name("iox_launch")]);
+    let mut p = Proc::spawn("launch", cmd, false).expect("spawn launch");
+    let status = p
+        .wait_timeout(std::time::Duration::from_secs(90))
+        .expect("launch finished within 90 s");
+    let out = p.output();
+    let line = out
+        .iter()
+        .find(|l| l.starts_with('{'))
+        .unwrap_or_else(|| panic!("no JSON line in {out:?}"));
+    let v: serde_json::Value = serde_json::from_str(line).expect("valid JSON");
+    for key in [
+        "reached",
+        "time_to_goal_s",
+        "driven_length_m",
+        "replans",
+        "planning_ms_p50",
+        "planning_ms_p99",
+        "latency_ms_p50",
+        "latency_ms_p99",
+        "min_clearance_m",
+        "collisions",
+    ] {
+        assert!(v.get(key).is_some(), "summary lacks {key}: {line}");
+    }
+    assert_eq!(v["reached"], true, "{line}");
+    assert!(status.success(), "launch exit {status:?}");
+    assert_eq!(v["collisions"], 0);
+    assert!(v["driven_length_m"].as_f64().unwrap() > 7.0);
+}
