@@ -7,7 +7,8 @@
 //! - [`Variant::Refined`]: the same optimizer plus what a real-time planner needs, each a named,
 //!   switchable option of [`RefinedOptions`]: agents seeded from the exact shortest path's routes
 //!   (fitted to handling points), the straight line, the previous best, a small safety margin,
-//!   and a local refinement of the best agent at the end of the budget.
+//!   and a local polish of the best agent at the end of the budget ((1+1)-CMA-ES on a smooth
+//!   surrogate of the cost, see [`crate::path::SmoothCost`]).
 //!
 //! The planner holds the optimizer, the exact solver, the RNG and the last population; it never
 //! logs and never touches IPC. Only time budgets read the clock (through the optimizer driver and
@@ -21,9 +22,11 @@ use ipc_types::{Disc, Point2};
 use rand::SeedableRng;
 
 use crate::exact::ExactSolver;
-use crate::optim::local::{LocalScratch, refine};
-use crate::optim::{Algorithm, Budget, ConvergencePoint, Init, Optimizer, Rng, build, minimize};
-use crate::path::{PathError, PathEval, PathParams, PathProblem};
+use crate::optim::cma::{CmaScratch, polish};
+use crate::optim::{
+    Algorithm, Budget, ConvergencePoint, Init, Objective, Optimizer, Rng, build, minimize,
+};
+use crate::path::{PathError, PathEval, PathParams, PathProblem, SmoothCost};
 
 /// Which flavour of the optimizer runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -79,11 +82,14 @@ pub struct RefinedOptions {
     pub route_margins: Vec<f64>,
     /// Seed one agent with the straight line (Yarpiz's first agent).
     pub seed_straight_line: bool,
-    /// Polish the best agent with a local search at the end of the budget. Buys: the last
-    /// fraction of a percent of length that a swarm reaches slowly.
+    /// Polish the best agent at the end of the budget with (1+1)-CMA-ES on the smooth
+    /// surrogate of the cost. Buys: the last percent of length, which the swarm (and any local
+    /// search on the kinked cost itself) reaches slowly or never.
     pub local_refine: bool,
-    /// Share of the budget left for the local refinement (0..1).
+    /// Share of the budget left for the polish (0..1).
     pub refine_share: f64,
+    /// Penalty weight of the smooth surrogate.
+    pub polish_rho: f64,
     /// Extra margin (m) added to the obstacles while optimising (not when reporting), so that
     /// a spline that is feasible at its samples also clears the obstacles between samples.
     pub safety_margin: f64,
@@ -98,6 +104,7 @@ impl Default for RefinedOptions {
             seed_straight_line: true,
             local_refine: true,
             refine_share: 0.3,
+            polish_rho: 1e3,
             safety_margin: 0.005,
         }
     }
@@ -185,7 +192,7 @@ pub struct Planner {
     optimizer: Box<dyn Optimizer>,
     exact: ExactSolver,
     rng: Rng,
-    scratch: LocalScratch,
+    scratch: CmaScratch,
     last_population: Option<Vec<Vec<f64>>>,
 }
 
@@ -219,7 +226,7 @@ impl Planner {
             optimizer: build(cfg.algorithm),
             exact: ExactSolver::default(),
             rng: Rng::seed_from_u64(seed),
-            scratch: LocalScratch::new(dim),
+            scratch: CmaScratch::new(dim),
             last_population: None,
             cfg,
         })
@@ -288,17 +295,34 @@ impl Planner {
         );
 
         let mut z = outcome.best_x.clone();
-        let mut fz = outcome.best_f;
+        let fz = outcome.best_f;
         let mut evals = outcome.evals;
         let mut convergence = outcome.convergence;
         if local {
             let cap = refine_evals(budget, &outcome.elapsed, outcome.evals, t0.elapsed());
             if cap > 0 {
-                evals += refine(&problem, &mut z, &mut fz, cap, &mut self.scratch);
+                let smooth = SmoothCost::new(
+                    &report,
+                    self.cfg.refined.polish_rho,
+                    self.cfg.refined.safety_margin,
+                );
+                let mut zp = z.clone();
+                let mut fp = smooth.cost(&zp);
+                evals += polish(
+                    &smooth,
+                    &mut zp,
+                    &mut fp,
+                    cap,
+                    &mut self.scratch,
+                    &mut self.rng,
+                );
+                if better(&report.evaluate(&zp), &report.evaluate(&z)) {
+                    z = zp;
+                }
                 convergence.push(ConvergencePoint {
                     elapsed_ms: t0.elapsed().as_secs_f64() * 1e3,
                     evals,
-                    best: fz,
+                    best: fz.min(report.cost(&z)),
                 });
             }
         }
@@ -372,6 +396,15 @@ impl Planner {
     }
 }
 
+/// True when `a` is the better path: collision-free first, then lower cost.
+fn better(a: &PathEval, b: &PathEval) -> bool {
+    match (a.collision_free, b.collision_free) {
+        (true, false) => true,
+        (false, true) => false,
+        _ => a.cost < b.cost,
+    }
+}
+
 /// The swarm's part of `budget`.
 fn split_budget(budget: Budget, share: f64) -> Budget {
     match budget {
@@ -400,7 +433,8 @@ fn refine_evals(
             if per_eval <= 0.0 {
                 0
             } else {
-                (left / per_eval * 0.9) as u64
+                // The surrogate costs about twice a swarm evaluation.
+                (left / per_eval * 0.45) as u64
             }
         }
     }

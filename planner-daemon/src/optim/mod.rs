@@ -27,6 +27,7 @@
 
 mod algorithm;
 pub mod avoa;
+pub mod cma;
 #[cfg(test)]
 mod conformance;
 mod driver;

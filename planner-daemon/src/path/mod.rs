@@ -20,10 +20,12 @@ mod fit;
 pub mod geometry;
 mod params;
 pub mod spline;
+mod surrogate;
 
 pub use fit::resample_by_arc_length;
 pub use geometry::{min_clearance, polyline_length, segment_distance, travel_duration, wrap_angle};
 pub use params::{MAX_HANDLES, MAX_SAMPLES, PathError, PathParams};
+pub use surrogate::SmoothCost;
 
 use crate::optim::Objective;
 use cost::{Blocks, Inflated};
@@ -232,9 +234,20 @@ impl PathProblem {
     /// by arc length at the M sample parameters, clamped to the bounds. An empty or
     /// non-finite route, or a degenerate system, gives [`Self::straight_line`].
     pub fn fit(&self, route: &[Point2]) -> Vec<f64> {
+        match resample_by_arc_length(route, self.params.samples) {
+            Some(q) => self.fit_samples(&q),
+            None => self.straight_line(),
+        }
+    }
+
+    /// Handles whose spline samples best match (least squares) `targets`, target `i` for
+    /// sample `i` (`targets.len()` must equal the sample count), clamped to the bounds.
+    /// A wrong length or a degenerate system gives [`Self::straight_line`].
+    pub fn fit_samples(&self, targets: &[Point2]) -> Vec<f64> {
         let n = self.params.handles;
-        let fitted = resample_by_arc_length(route, self.params.samples)
-            .and_then(|q| fit::least_squares_handles(&self.basis, n, self.start, self.goal, &q));
+        let fitted = (targets.len() == self.params.samples)
+            .then(|| fit::least_squares_handles(&self.basis, n, self.start, self.goal, targets))
+            .flatten();
         let [lb, ub] = self.bounds;
         match fitted {
             Some(h) if h.iter().all(|v| v.is_finite()) => {
