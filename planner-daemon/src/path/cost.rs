@@ -1,22 +1,36 @@
 //! The fast cost kernel: polyline length and obstacle violation of one decision vector,
 //! without allocation.
 //!
-//! The samples are produced in blocks of [`LANES`] slots. Slot 0 of a block repeats the last
-//! sample of the previous block (slot 0 of block 0 repeats sample 0), slots `1..LANES` hold the
-//! next `LANES - 1` samples; slots past the last sample repeat it. So every consecutive
-//! sample pair is exactly one in-block difference (padding adds zero-length differences), the
-//! per-block arrays have a fixed size the compiler vectorises, and stack scratch is two
-//! `[f64; LANES]`. The weights of the fixed end knots are folded into per-slot base values.
+//! The M samples are cut into [`LANES`] consecutive portions of `P` samples each, sharing
+//! their end samples (portion q is samples `q (P - 1) ..= q (P - 1) + P - 1`, clamped to the
+//! last one), and processed side by side: row r holds sample r of every portion, so one
+//! SIMD lane follows one portion. Every segment is then the difference of two consecutive
+//! rows in the same lane: no shuffles, and every load matches an earlier aligned store.
+//! Rows come in blocks of [`ROWS`]; a block's slots are `base + sum_j w_j z_j` with the
+//! weights of the fixed end knots folded into the base.
 //!
-//! Violation: a block is skipped for a disc when the closest point of the block's bounding box
-//! is not strictly inside the disc (then, with rounding monotone, no sample is); otherwise
-//! squared distances are compared and a square root is taken only for samples inside.
+//! Violation: per block and lane, a disc is skipped when the closest point of the lane's
+//! bounding box is not strictly inside it (rounding is monotone, so then no sample is);
+//! otherwise the squared distances are compared, and a square root is taken only for the
+//! samples inside. A sample shared by two portions, or repeated as padding, is counted once
+//! (`owned` weights).
 
 use ipc_types::{Disc, Point2};
 
-/// Slots per block (a power of two).
-pub(crate) const LANES: usize = 16;
-const NEW: usize = LANES - 1;
+/// Portions of the path processed side by side (one per `f64` lane of an SSE2 register).
+const LANES: usize = 2;
+/// Rows per block.
+const ROWS: usize = 6;
+/// Slots per block.
+const SLOTS: usize = ROWS * LANES;
+
+/// One block's worth of one coordinate or weight, slot `r * LANES + q` = row r of portion q.
+type Slots = [f64; SLOTS];
+
+/// [`Slots`] on a cache line, so the vector loads are aligned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+struct Aligned(Slots);
 
 /// An inflated obstacle prepared for the kernel.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,14 +54,14 @@ impl Inflated {
     }
 }
 
-/// The sampling basis in blocks: per block, `[base_x, base_y, w_1, .., w_n]`.
+/// The sampling basis laid out in blocks: per block `[base_x, base_y, w_1, .., w_n]`.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Blocks {
     handles: usize,
     samples: usize,
-    arrays: Vec<[f64; LANES]>,
-    /// Number of new samples in each block (slots `1..=valid[b]`).
-    valid: Vec<usize>,
+    arrays: Vec<Aligned>,
+    /// Per block, 1 for the slot that counts its sample, 0 for a repeat.
+    owned: Vec<Aligned>,
 }
 
 impl Blocks {
@@ -56,19 +70,24 @@ impl Blocks {
     pub(crate) fn new(w: &[f64], handles: usize, start: Point2, goal: Point2) -> Self {
         let knots = handles + 2;
         let samples = w.len() / knots;
-        let count = samples.div_ceil(NEW);
-        let mut arrays = vec![[0.0; LANES]; count * (handles + 2)];
-        let mut valid = Vec::with_capacity(count);
-        for b in 0..count {
-            valid.push(NEW.min(samples - b * NEW));
-            let blk = &mut arrays[b * knots..(b + 1) * knots];
-            for slot in 0..LANES {
-                let i = (b * NEW + slot).saturating_sub(1).min(samples - 1);
-                let row = &w[i * knots..(i + 1) * knots];
-                blk[0][slot] = row[0] * start.x + row[knots - 1] * goal.x;
-                blk[1][slot] = row[0] * start.y + row[knots - 1] * goal.y;
+        let rows = (samples - 1).div_ceil(LANES) + 1;
+        let blocks = rows.div_ceil(ROWS);
+        let mut arrays = vec![Aligned([0.0; SLOTS]); blocks * knots];
+        let mut owned = vec![Aligned([0.0; SLOTS]); blocks];
+        for (b, blk) in arrays.chunks_exact_mut(knots).enumerate() {
+            for slot in 0..SLOTS {
+                let (r, q) = (b * ROWS + slot / LANES, slot % LANES);
+                // Rows past the end repeat the portion's last sample.
+                let s = (q * (rows - 1) + r.min(rows - 1)).min(samples - 1);
+                let shared_end = r >= rows - 1 && q < LANES - 1;
+                if r < rows && !shared_end && q * (rows - 1) + r <= samples - 1 {
+                    owned[b].0[slot] = 1.0;
+                }
+                let row = &w[s * knots..(s + 1) * knots];
+                blk[0].0[slot] = row[0] * start.x + row[knots - 1] * goal.x;
+                blk[1].0[slot] = row[0] * start.y + row[knots - 1] * goal.y;
                 for j in 0..handles {
-                    blk[2 + j][slot] = row[1 + j];
+                    blk[2 + j].0[slot] = row[1 + j];
                 }
             }
         }
@@ -76,30 +95,45 @@ impl Blocks {
             handles,
             samples,
             arrays,
-            valid,
+            owned,
         }
     }
 
     /// `(L, V)` of the decision vector `z = [x_1..x_n, y_1..y_n]` (`z.len() == 2n`, finite):
     /// polyline length and mean violation over the obstacles (0 with none).
     pub(crate) fn length_violation(&self, z: &[f64], obstacles: &[Inflated]) -> (f64, f64) {
+        // Small handle counts get their own copy of the kernel (the sum over the handles
+        // unrolled); the results are bit-identical to the general one.
+        match self.handles {
+            1 => self.kernel::<1>(z, obstacles),
+            2 => self.kernel::<2>(z, obstacles),
+            3 => self.kernel::<3>(z, obstacles),
+            4 => self.kernel::<4>(z, obstacles),
+            5 => self.kernel::<5>(z, obstacles),
+            _ => self.kernel::<0>(z, obstacles),
+        }
+    }
+
+    /// The kernel for `N` handles (`N = 0`: any number).
+    #[inline(always)]
+    fn kernel<const N: usize>(&self, z: &[f64], obstacles: &[Inflated]) -> (f64, f64) {
         let (zx, zy) = z.split_at(self.handles.min(z.len()));
-        let mut len_acc = [0.0; NEW];
+        let stride = self.handles + 2;
+        let mut len_acc = [0.0; LANES];
         let mut viol = 0.0;
-        for (blk, &valid) in self.arrays.chunks_exact(self.handles + 2).zip(&self.valid) {
-            let (mut xs, mut ys) = (blk[0], blk[1]);
-            for ((w, &ax), &ay) in blk[2..].iter().zip(zx).zip(zy) {
-                for i in 0..LANES {
-                    xs[i] += w[i] * ax;
-                    ys[i] += w[i] * ay;
-                }
+        let mut carry: Option<([f64; LANES], [f64; LANES])> = None;
+        for (blk, owned) in self.arrays.chunks_exact(stride).zip(&self.owned) {
+            let xs = weighted_sum::<N>(&blk[0], &blk[2..], zx);
+            let ys = weighted_sum::<N>(&blk[1], &blk[2..], zy);
+            // The first row has no predecessor: its segments have length 0.
+            let (px, py) = carry.unwrap_or((first_row(&xs), first_row(&ys)));
+            let seg = row_lengths(&xs, &ys, px, py);
+            for q in 0..LANES {
+                len_acc[q] += seg[q];
             }
-            for i in 0..NEW {
-                let (dx, dy) = (xs[i + 1] - xs[i], ys[i + 1] - ys[i]);
-                len_acc[i] += (dx * dx + dy * dy).sqrt();
-            }
+            carry = Some((last_row(&xs), last_row(&ys)));
             if !obstacles.is_empty() {
-                viol += block_violation(&xs, &ys, valid, obstacles);
+                viol += block_violation(&xs, &ys, owned, obstacles);
             }
         }
         let length = len_acc.iter().sum();
@@ -112,64 +146,139 @@ impl Blocks {
     }
 }
 
-/// Sum over `obstacles` and slots `1..=valid` of `max(1 - d / R, 0)`.
-fn block_violation(
-    xs: &[f64; LANES],
-    ys: &[f64; LANES],
-    valid: usize,
-    obstacles: &[Inflated],
-) -> f64 {
-    let (x0, x1) = min_max(xs);
-    let (y0, y1) = min_max(ys);
-    let mut sum = 0.0;
-    for o in obstacles {
-        let ex = o.x - clamp(o.x, x0, x1);
-        let ey = o.y - clamp(o.y, y0, y1);
-        if ex * ex + ey * ey >= o.r2 {
-            continue;
+/// `base + sum_j ws[j] c[j]`, slot-wise, over `N` terms when `N > 0`, else over all.
+/// Not inlined: inlined, the vectoriser recomputes the previous rows from shifted weights
+/// instead of reusing these sums.
+#[inline(never)]
+fn weighted_sum<const N: usize>(base: &Aligned, ws: &[Aligned], c: &[f64]) -> Slots {
+    let mut acc = base.0;
+    let add = |acc: &mut Slots, w: &Aligned, cj: f64| {
+        for s in 0..SLOTS {
+            acc[s] += w.0[s] * cj;
         }
-        for (&x, &y) in xs.iter().zip(ys).skip(1).take(valid) {
-            let (dx, dy) = (x - o.x, y - o.y);
-            let d2 = dx * dx + dy * dy;
-            if d2 < o.r2 {
-                sum += 1.0 - d2.sqrt() * o.inv_r;
+    };
+    match (ws.first_chunk::<N>(), c.first_chunk::<N>()) {
+        (Some(ws), Some(c)) if N > 0 => {
+            for j in 0..N {
+                add(&mut acc, &ws[j], c[j]);
             }
         }
+        _ => {
+            for (w, &cj) in ws.iter().zip(c) {
+                add(&mut acc, w, cj);
+            }
+        }
+    }
+    acc
+}
+
+fn first_row(v: &Slots) -> [f64; LANES] {
+    core::array::from_fn(|q| v[q])
+}
+
+fn last_row(v: &Slots) -> [f64; LANES] {
+    core::array::from_fn(|q| v[SLOTS - LANES + q])
+}
+
+/// Per lane, the summed lengths of the segments ending at the block's rows, the first one
+/// starting at the previous row `(px, py)`.
+#[inline(always)]
+fn row_lengths(xs: &Slots, ys: &Slots, px: [f64; LANES], py: [f64; LANES]) -> [f64; LANES] {
+    let mut acc = [0.0; LANES];
+    for r in 0..ROWS {
+        for q in 0..LANES {
+            let s = r * LANES + q;
+            let (ax, ay) = if r == 0 {
+                (px[q], py[q])
+            } else {
+                (xs[s - LANES], ys[s - LANES])
+            };
+            let (dx, dy) = (xs[s] - ax, ys[s] - ay);
+            acc[q] += (dx * dx + dy * dy).sqrt();
+        }
+    }
+    acc
+}
+
+/// Sum over `obstacles` and the owned slots of `max(1 - d / R, 0)`.
+fn block_violation(xs: &Slots, ys: &Slots, owned: &Aligned, obstacles: &[Inflated]) -> f64 {
+    let (x0, x1) = lane_bounds(xs);
+    let (y0, y1) = lane_bounds(ys);
+    let mut sum = 0.0;
+    for o in obstacles {
+        let mut near = false;
+        for q in 0..LANES {
+            let ex = o.x - clamp(o.x, x0[q], x1[q]);
+            let ey = o.y - clamp(o.y, y0[q], y1[q]);
+            near |= ex * ex + ey * ey < o.r2;
+        }
+        if !near {
+            continue;
+        }
+        let d2 = squared_distances(xs, ys, o.x, o.y);
+        if min_of(&d2) >= o.r2 {
+            continue;
+        }
+        sum += contributions(&d2, owned, o.inv_r);
     }
     sum
 }
 
-/// `v` clamped to `[lo, hi]`; never panics (NaN bounds give `v` or a bound).
-fn clamp(v: f64, lo: f64, hi: f64) -> f64 {
-    if v < lo {
-        lo
-    } else if v > hi {
-        hi
-    } else {
-        v
-    }
-}
-
-/// Smallest and largest entry, by a pairwise tree that compiles to packed min/max.
-fn min_max(v: &[f64; LANES]) -> (f64, f64) {
-    let (mut lo, mut hi) = (*v, *v);
-    let mut width = LANES;
-    while width > 1 {
-        width /= 2;
-        for i in 0..width {
-            lo[i] = if lo[i + width] < lo[i] {
-                lo[i + width]
-            } else {
-                lo[i]
-            };
-            hi[i] = if hi[i + width] > hi[i] {
-                hi[i + width]
-            } else {
-                hi[i]
-            };
+/// `sum_s owned_s max(1 - sqrt(d2_s) / R, 0)`, branch-free.
+#[inline(never)]
+fn contributions(d2: &Slots, owned: &Aligned, inv_r: f64) -> f64 {
+    let mut acc = [0.0; LANES];
+    for r in 0..ROWS {
+        for q in 0..LANES {
+            let s = r * LANES + q;
+            let v = 1.0 - d2[s].sqrt() * inv_r;
+            acc[q] += (if v > 0.0 { v } else { 0.0 }) * owned.0[s];
         }
     }
-    (lo[0], hi[0])
+    acc.iter().sum()
+}
+
+/// Squared distances of the slots to `(cx, cy)`.
+#[inline(never)]
+fn squared_distances(xs: &Slots, ys: &Slots, cx: f64, cy: f64) -> Slots {
+    core::array::from_fn(|s| {
+        let (dx, dy) = (xs[s] - cx, ys[s] - cy);
+        dx * dx + dy * dy
+    })
+}
+
+/// Smallest entry (NaN entries are ignored).
+#[inline(never)]
+fn min_of(v: &Slots) -> f64 {
+    let mut lo = first_row(v);
+    for r in 1..ROWS {
+        for q in 0..LANES {
+            let e = v[r * LANES + q];
+            lo[q] = if e < lo[q] { e } else { lo[q] };
+        }
+    }
+    lo.into_iter()
+        .fold(f64::INFINITY, |m, e| if e < m { e } else { m })
+}
+
+/// Per lane, the smallest and largest entry over the rows (NaN entries are ignored).
+#[inline(never)]
+fn lane_bounds(v: &Slots) -> ([f64; LANES], [f64; LANES]) {
+    let (mut lo, mut hi) = (first_row(v), first_row(v));
+    for r in 1..ROWS {
+        for q in 0..LANES {
+            let e = v[r * LANES + q];
+            lo[q] = if e < lo[q] { e } else { lo[q] };
+            hi[q] = if e > hi[q] { e } else { hi[q] };
+        }
+    }
+    (lo, hi)
+}
+
+/// `v` clamped to `[lo, hi]` (as packed max then min); never panics.
+fn clamp(v: f64, lo: f64, hi: f64) -> f64 {
+    let v = if v > lo { v } else { lo };
+    if v < hi { v } else { hi }
 }
 
 #[cfg(test)]
@@ -178,38 +287,43 @@ mod tests {
     use crate::path::spline;
 
     #[test]
-    fn min_max_finds_extremes_anywhere() {
-        for k in 0..LANES {
-            let mut v = [1.0; LANES];
-            v[k] = -2.0;
-            v[(k + 5) % LANES] = 7.0;
-            assert_eq!(min_max(&v), (-2.0, 7.0));
+    fn lane_bounds_find_extremes_in_each_lane() {
+        for s in 0..SLOTS {
+            let mut v = [1.0; SLOTS];
+            v[s] = -2.0;
+            let (lo, hi) = lane_bounds(&v);
+            let q = s % LANES;
+            assert_eq!((lo[q], hi[q]), (-2.0, 1.0));
+            assert_eq!((lo[1 - q], hi[1 - q]), (1.0, 1.0));
         }
     }
 
     #[test]
-    fn blocks_cover_every_sample_pair_once() {
+    fn blocks_cover_every_segment_and_sample_once() {
         // A straight line from (0,0) to (3,4) with equally spaced handles has length 5 for
-        // every sample count, and every sample sits in exactly one valid slot.
-        for samples in [2, 3, 15, 16, 17, 30, 31, 100, 257] {
+        // every sample count, and every sample is owned by exactly one slot.
+        for samples in [2, 3, 4, 15, 16, 17, 30, 31, 33, 100, 257] {
             let w = spline::basis(5, samples);
             let sut = Blocks::new(&w, 3, Point2::new(0.0, 0.0), Point2::new(3.0, 4.0));
             let z = [0.75, 1.5, 2.25, 1.0, 2.0, 3.0];
             let (l, v) = sut.length_violation(&z, &[]);
             assert!((l - 5.0).abs() < 1e-12, "samples {samples}: {l}");
             assert_eq!(v, 0.0);
-            assert_eq!(sut.valid.iter().sum::<usize>(), samples);
+            let owned: f64 = sut.owned.iter().flat_map(|m| m.0).sum();
+            assert_eq!(owned, samples as f64);
         }
     }
 
     #[test]
-    fn a_disc_around_everything_sees_every_sample() {
+    fn a_disc_around_everything_sees_every_sample_once() {
         // Path from (0,0) to (1,0); disc radius 100 at the origin: each sample contributes
         // 1 - x/100, the mean is 1 - mean(x)/100 = 1 - 0.5/100.
-        let w = spline::basis(3, 100);
-        let sut = Blocks::new(&w, 1, Point2::new(0.0, 0.0), Point2::new(1.0, 0.0));
-        let disc = Inflated::new(&Disc::new(0.0, 0.0, 99.0), 1.0);
-        let (_, v) = sut.length_violation(&[0.5, 0.0], &[disc]);
-        assert!((v - (1.0 - 0.005)).abs() < 1e-14, "{v}");
+        for samples in [2, 3, 50, 99, 100] {
+            let w = spline::basis(3, samples);
+            let sut = Blocks::new(&w, 1, Point2::new(0.0, 0.0), Point2::new(1.0, 0.0));
+            let disc = Inflated::new(&Disc::new(0.0, 0.0, 99.0), 1.0);
+            let (_, v) = sut.length_violation(&[0.5, 0.0], &[disc]);
+            assert!((v - (1.0 - 0.005)).abs() < 1e-14, "{samples}: {v}");
+        }
     }
 }
