@@ -3,7 +3,7 @@
 //!
 //! `cargo bench -p planner-daemon --bench cost -- --warm-up-time 1 --measurement-time 3`
 
-use criterion::{Criterion, black_box, criterion_group, criterion_main};
+use criterion::{Criterion, black_box, criterion_main};
 use ipc_types::{Disc, Point2};
 use planner_daemon::optim::Objective;
 use planner_daemon::path::{PathParams, PathProblem};
@@ -81,5 +81,9 @@ fn obstacles(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, cost, evaluate, obstacles);
-criterion_main!(benches);
+/// The group (in a private module: the macro's `pub fn` needs no docs there).
+mod group {
+    use super::{cost, evaluate, obstacles};
+    criterion::criterion_group!(benches, cost, evaluate, obstacles);
+}
+criterion_main!(group::benches);

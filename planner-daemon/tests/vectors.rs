@@ -16,7 +16,7 @@ fn close(what: &str, got: f64, want: f64) {
 }
 
 fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap()
+    v.as_f64().expect("vectors.json: a number")
 }
 
 fn point(v: &Value) -> Point2 {

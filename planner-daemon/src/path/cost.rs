@@ -80,7 +80,7 @@ impl Blocks {
                 // Rows past the end repeat the portion's last sample.
                 let s = (q * (rows - 1) + r.min(rows - 1)).min(samples - 1);
                 let shared_end = r >= rows - 1 && q < LANES - 1;
-                if r < rows && !shared_end && q * (rows - 1) + r <= samples - 1 {
+                if r < rows && !shared_end && q * (rows - 1) + r < samples {
                     owned[b].0[slot] = 1.0;
                 }
                 let row = &w[s * knots..(s + 1) * knots];
@@ -153,8 +153,8 @@ impl Blocks {
 fn weighted_sum<const N: usize>(base: &Aligned, ws: &[Aligned], c: &[f64]) -> Slots {
     let mut acc = base.0;
     let add = |acc: &mut Slots, w: &Aligned, cj: f64| {
-        for s in 0..SLOTS {
-            acc[s] += w.0[s] * cj;
+        for (a, &w) in acc.iter_mut().zip(&w.0) {
+            *a += w * cj;
         }
     };
     match (ws.first_chunk::<N>(), c.first_chunk::<N>()) {
@@ -228,11 +228,10 @@ fn block_violation(xs: &Slots, ys: &Slots, owned: &Aligned, obstacles: &[Inflate
 #[inline(never)]
 fn contributions(d2: &Slots, owned: &Aligned, inv_r: f64) -> f64 {
     let mut acc = [0.0; LANES];
-    for r in 0..ROWS {
-        for q in 0..LANES {
-            let s = r * LANES + q;
-            let v = 1.0 - d2[s].sqrt() * inv_r;
-            acc[q] += (if v > 0.0 { v } else { 0.0 }) * owned.0[s];
+    for (row, own) in d2.chunks_exact(LANES).zip(owned.0.chunks_exact(LANES)) {
+        for ((a, &d2), &w) in acc.iter_mut().zip(row).zip(own) {
+            let v = 1.0 - d2.sqrt() * inv_r;
+            *a += (if v > 0.0 { v } else { 0.0 }) * w;
         }
     }
     acc.iter().sum()
