@@ -215,18 +215,20 @@ fn block_violation(xs: &Slots, ys: &Slots, owned: &Aligned, obstacles: &[Inflate
         if !near {
             continue;
         }
-        let d2 = squared_distances(xs, ys, o.x, o.y);
-        if min_of(&d2) >= o.r2 {
-            continue;
-        }
-        sum += contributions(&d2, owned, o.inv_r);
+        sum += disc_violation(xs, ys, owned, o);
     }
     sum
 }
 
-/// `sum_s owned_s max(1 - sqrt(d2_s) / R, 0)`, branch-free.
+/// `sum_s owned_s max(1 - d_s / R, 0)` over the block's slots for one disc: the squared
+/// distances first, then (only if one is inside) the branch-free sum.
 #[inline(never)]
-fn contributions(d2: &Slots, owned: &Aligned, inv_r: f64) -> f64 {
+fn disc_violation(xs: &Slots, ys: &Slots, owned: &Aligned, o: &Inflated) -> f64 {
+    let d2 = squared_distances(xs, ys, o.x, o.y);
+    if min_of(&d2) >= o.r2 {
+        return 0.0;
+    }
+    let inv_r = o.inv_r;
     let mut acc = [0.0; LANES];
     for (row, own) in d2.chunks_exact(LANES).zip(owned.0.chunks_exact(LANES)) {
         for ((a, &d2), &w) in acc.iter_mut().zip(row).zip(own) {
@@ -238,7 +240,7 @@ fn contributions(d2: &Slots, owned: &Aligned, inv_r: f64) -> f64 {
 }
 
 /// Squared distances of the slots to `(cx, cy)`.
-#[inline(never)]
+#[inline(always)]
 fn squared_distances(xs: &Slots, ys: &Slots, cx: f64, cy: f64) -> Slots {
     core::array::from_fn(|s| {
         let (dx, dy) = (xs[s] - cx, ys[s] - cy);
@@ -247,7 +249,7 @@ fn squared_distances(xs: &Slots, ys: &Slots, cx: f64, cy: f64) -> Slots {
 }
 
 /// Smallest entry (NaN entries are ignored).
-#[inline(never)]
+#[inline(always)]
 fn min_of(v: &Slots) -> f64 {
     let mut lo = first_row(v);
     for r in 1..ROWS {

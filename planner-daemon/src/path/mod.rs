@@ -12,8 +12,9 @@
 //!
 //! The spline is linear in the knots and the parameters are fixed, so the samples are a fixed
 //! basis times the knots ([`spline::basis`]), built once per problem. [`PathProblem::cost`]
-//! (the [`Objective`]) is the fast, allocation-free kernel of the `cost` module; [`PathProblem::evaluate`]
-//! computes everything the plain way, and the tests hold the two to 1e-12.
+//! (the [`Objective`]) runs the fast, allocation-free kernel of the `cost` module;
+//! [`PathProblem::evaluate`] computes everything the plain way, and the tests hold the two
+//! to 1e-12.
 
 mod cost;
 mod fit;
