@@ -8,31 +8,20 @@
 //! length, from one `ChaCha8Rng` seeded once, so a field replays exactly from its seed.
 //! Radii never change. With `max_step = 0` or without dynamics nothing moves and no
 //! random number is drawn. Pure: the caller decides when a period has passed.
+//! [`Dynamics`] is the scenario's own `[dynamics]` table ([`ipc_types::Dynamics`]).
 
 use std::f64::consts::TAU;
 
+pub use ipc_types::Dynamics;
 use ipc_types::{Disc, Point2};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 
 /// Extra obstacles keep at least this gap (m) from the start and the goal.
 pub const START_GOAL_MARGIN: f64 = 0.5;
 
 /// Placement attempts per extra obstacle before [`extra_obstacles`] gives up.
 const ATTEMPTS_PER_OBSTACLE: usize = 1000;
-
-/// How obstacles move (a scenario's `[dynamics]` table).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Dynamics {
-    /// Time between two steps (s), > 0.
-    pub period_s: f64,
-    /// Largest distance from home (m), >= 0.
-    pub radius: f64,
-    /// Largest step per period (m), >= 0.
-    pub max_step: f64,
-}
 
 /// Why an [`ObstacleField`] could not be built.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
