@@ -7,8 +7,10 @@ pub mod collision;
 pub mod follower;
 pub mod kinematics;
 pub mod odometry;
+pub mod sim;
 
 pub use collision::{CollisionCounter, CollisionError, clearance};
 pub use follower::{Command, Follower, FollowerError, FollowerParams};
 pub use kinematics::{DiffDrive, DiffDriveError, Twist, WheelSpeeds};
 pub use odometry::{EncoderError, EncoderNoise, Encoders, Odometry, OdometryError, WheelTicks};
+pub use sim::{Motion, Sim, SimError, SimParams, StopReason};
