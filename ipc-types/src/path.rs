@@ -12,7 +12,7 @@
 //! | 0 | `header` | `ReplanHeader` | seq, `CLOCK_MONOTONIC` ns when published |
 //! | 16 | `obstacles_seq`, `obstacles_stamp_ns` | `uint64_t` ×2 | header of the snapshot planned against |
 //! | 32 | `state_seq`, `state_stamp_ns` | `uint64_t` ×2 | header of the robot state planned from |
-//! | 48 | `goal_seq` | `uint64_t` | seq of the goal planned to (`NO_SEQ` = scenario goal) |
+//! | 48 | `goal_seq` | `uint64_t` | seq of the goal planned to (0 = the scenario goal; `NO_SEQ` is read as 0) |
 //! | 56 | `cost` | `double` | objective value (+inf allowed: no feasible path) |
 //! | 64 | `length_m` | `double` | polyline length, m |
 //! | 72 | `duration_s` | `double` | travel time (SPEC §3), s |
@@ -95,7 +95,8 @@ pub struct PlannedPath {
     pub state_seq: u64,
     /// `stamp_ns` of that state.
     pub state_stamp_ns: u64,
-    /// `seq` of the goal planned to, [`NO_SEQ`] for the scenario's own goal.
+    /// `seq` of the goal planned to: 0 for the scenario's own goal (until a `Goal` message
+    /// with seq >= 1 arrives); receivers read [`NO_SEQ`] as 0 too.
     pub goal_seq: u64,
     /// Objective value.
     pub cost: f64,

@@ -13,17 +13,19 @@
 //! | 40 | `truth` | `ReplanPoseWire` | ground-truth pose (collisions are judged on it) |
 //! | 64 | `v_mps` | `double` | linear velocity m/s |
 //! | 72 | `omega_radps` | `double` | angular velocity rad/s, counter-clockwise |
-//! | 80 | `distance_m` | `double` | ground-truth distance travelled, ≥ 0 |
+//! | 80 | `distance_m` | `double` | ground-truth distance travelled on the current trip (a new goal restarts it), ≥ 0 |
 //! | 88 | `goal_x`, `goal_y` | `double` ×2 | current goal (m); meaningless when `goal_seq` = [`NO_SEQ`] |
-//! | 104 | `goal_seq` | `uint64_t` | `Goal.header.seq` being pursued, or [`NO_SEQ`] |
-//! | 112 | `path_seq` | `uint64_t` | `PlannedPath.header.seq` being followed, or [`NO_SEQ`] |
+//! | 104 | `goal_seq` | `uint64_t` | `Goal.header.seq` being pursued (0: the scenario's goal), or [`NO_SEQ`] |
+//! | 112 | `path_seq` | `uint64_t` | `PlannedPath.header.seq` of the latest accepted path (followed unless a stop bit is set), or [`NO_SEQ`] |
 //! | 120 | `status` | `uint32_t` | bit flags `ROBOT_*` below |
 //! | 124 | `collisions` | `uint32_t` | ground-truth collision episodes so far |
 //! | 128 | `min_clearance_m` | `double` | smallest ground-truth clearance so far (+inf: none) |
 //!
 //! Status bits: [`ROBOT_REACHED`] = 1, [`ROBOT_STOPPED_STALE`] = 2 (path or obstacles too
 //! old), [`ROBOT_STOPPED_UNSAFE`] = 4 (the path is not collision-free), [`ROBOT_STOPPED_NO_PATH`]
-//! = 8 (no path to follow), [`ROBOT_COLLIDING`] = 16 (in collision right now). Other bits are
+//! = 8 (no path to follow), [`ROBOT_COLLIDING`] = 16 (in collision right now). `robot-sim`
+//! sets at most one of `ROBOT_REACHED` and the `ROBOT_STOPPED_*` bits (none of them: it is
+//! following the path), plus `ROBOT_COLLIDING`. Other bits are
 //! rejected by [`RobotState::validate`], as are non-finite poses, velocities, goal or distance,
 //! a negative distance, a NaN clearance and a stamp in the future.
 
@@ -97,15 +99,15 @@ pub struct RobotState {
     pub v_mps: f64,
     /// Angular velocity (rad/s).
     pub omega_radps: f64,
-    /// Ground-truth distance travelled (m).
+    /// Ground-truth distance travelled on the current trip (m).
     pub distance_m: f64,
     /// Goal x (m).
     pub goal_x: f64,
     /// Goal y (m).
     pub goal_y: f64,
-    /// Seq of the goal pursued, or [`NO_SEQ`].
+    /// Seq of the goal pursued (0: the scenario goal), or [`NO_SEQ`].
     pub goal_seq: u64,
-    /// Seq of the path followed, or [`NO_SEQ`].
+    /// Seq of the latest accepted path, or [`NO_SEQ`].
     pub path_seq: u64,
     /// `ROBOT_*` bit flags.
     pub status: u32,

@@ -26,7 +26,7 @@ pub const EXTRA_SEED_SALT: u64 = 0x0b57_ac1e_5eed_0001;
 /// Publishes the obstacle snapshot of a scenario every period, moving the obstacles as
 /// SPEC §6 says (seeded); a static scenario is republished unchanged as a heartbeat.
 #[derive(Debug, Clone, Parser)]
-#[command(name = "obstacle-feed", version, about)]
+#[command(name = "obstacle-feed", version)]
 pub struct Args {
     /// Scenario file (TOML, SPEC §1).
     #[arg(long, default_value = "scenarios/paper-dynamic.toml")]

@@ -22,7 +22,7 @@ pub const STATIC_PERIOD_S: f64 = 0.2;
 /// sampling time, simulates wheel encoders, and publishes odometry, ground truth, status
 /// and ground-truth collisions.
 #[derive(Debug, Clone, Parser)]
-#[command(name = "robot-sim", version, about)]
+#[command(name = "robot-sim", version)]
 pub struct Args {
     /// Scenario file (TOML, SPEC §1): start pose, goal, obstacle period.
     #[arg(long, default_value = "scenarios/paper-dynamic.toml")]
@@ -45,7 +45,7 @@ pub struct Args {
     /// Robot disc radius for the ground-truth collision judgement (m, 0 to 10).
     #[arg(long, default_value_t = 0.2, value_parser = range_parser(0.0, 10.0))]
     pub robot_radius: f64,
-    /// The robot stops when the path is older than this many obstacle periods (> 0).
+    /// The robot stops when the path is older than this many obstacle periods (0.001 to 1e6).
     #[arg(long, default_value_t = 3.0, value_parser = range_parser(1e-3, 1e6))]
     pub stale_periods: f64,
     /// Obstacle period override (ms, 1 to 3600000; default: the scenario's period_s, or

@@ -63,6 +63,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         robot_radius = cfg.params.robot_radius,
         "ready"
     );
+    info!("stopped: {}", StopReason::WaitingForPath.describe());
     let mut driver = Driver::new(sim, cfg.dt.as_secs_f64());
     driver.tick(&ports);
     let result = waitset
@@ -266,10 +267,12 @@ impl Driver {
                         .path()
                         .map(|p| now.saturating_sub(p.header.stamp_ns) as f64 / 1e6);
                     let reason_text = reason.describe();
-                    if reason == StopReason::WaitingForPath {
-                        info!(goal_seq = state.goal_seq, "stopped: {reason_text}");
-                    } else {
-                        info!(path_seq = state.path_seq, path_age_ms = ?age_ms, "stopped: {reason_text}");
+                    match age_ms {
+                        Some(age_ms) if reason != StopReason::WaitingForPath => {
+                            let path_seq = state.path_seq;
+                            info!(path_seq, age_ms, "stopped: {reason_text}");
+                        }
+                        _ => info!(goal_seq = state.goal_seq, "stopped: {reason_text}"),
                     }
                 }
             }
