@@ -1,5 +1,6 @@
 //! The exact shortest path among discs: closed forms, hand-derived values, symmetries, an
 //! independent grid-graph upper bound, the homotopy alternatives, and property tests.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] functions
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -210,6 +211,23 @@ fn single_disc_closed_form_spec_8() {
     );
     assert!((path.length - closed).abs() < 1e-12);
     assert_valid(&path, s, g, &discs);
+}
+
+#[test]
+fn start_and_goal_on_a_boundary() {
+    // the goal on the far side of the disc: tangent, then the arc down to it
+    let discs = [Disc::new(5.0, 0.0, 1.0)];
+    let (s, g) = (p(0.0, 0.0), p(6.0, 0.0));
+    let path = solve(s, g, &discs);
+    let hand = 24f64.sqrt() + (PI - 0.2f64.acos());
+    assert!(
+        (path.length - hand).abs() < 1e-9,
+        "{} vs {hand}",
+        path.length
+    );
+    assert_valid(&path, s, g, &discs);
+    let back = solve(g, s, &discs);
+    assert!((back.length - hand).abs() < 1e-9);
 }
 
 #[test]
