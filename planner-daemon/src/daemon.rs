@@ -41,7 +41,8 @@ pub const NODE_NAME: &str = "planner";
 /// How often the INFO summary is logged.
 pub const SUMMARY_PERIOD: Duration = Duration::from_secs(10);
 
-/// Runs the daemon until SIGINT/SIGTERM (`Ok`), or fails at start-up or on an iceoryx2 error.
+/// Runs the daemon until SIGINT/SIGTERM (`Ok`), or fails at start-up or on an iceoryx2 error
+/// (a [`BadFlag`] in the chain means a bad flag value).
 pub fn run(args: Args) -> anyhow::Result<()> {
     let scenario = load_scenario(&args)?;
     let namespace = match &args.namespace {
@@ -127,13 +128,28 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
 }
 
+/// A flag value rejected after parsing (e.g. `--start` inside an obstacle): exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{flag}: {reason}")]
+pub struct BadFlag {
+    /// The flag.
+    pub flag: &'static str,
+    /// Why.
+    pub reason: String,
+}
+
 fn load_scenario(args: &Args) -> anyhow::Result<Scenario> {
-    let mut scenario = Scenario::load(&args.scenario)?;
+    // The scenario errors name the file, line and key, and already include their source.
+    let mut scenario = Scenario::load(&args.scenario).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let bad = |flag, e: ipc_types::ScenarioError| BadFlag {
+        flag,
+        reason: e.to_string(),
+    };
     if let Some(p) = args.start {
-        scenario = scenario.with_start(p).context("--start")?;
+        scenario = scenario.with_start(p).map_err(|e| bad("--start", e))?;
     }
     if let Some(p) = args.goal {
-        scenario = scenario.with_goal(p).context("--goal")?;
+        scenario = scenario.with_goal(p).map_err(|e| bad("--goal", e))?;
     }
     Ok(scenario)
 }

@@ -25,8 +25,9 @@ fn main() -> ExitCode {
     match daemon::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            tracing::error!("{e:#}");
-            ExitCode::from(1)
+            eprintln!("planner-daemon: error: {e:#}");
+            let bad_flag = e.downcast_ref::<daemon::BadFlag>().is_some();
+            ExitCode::from(if bad_flag { 2 } else { 1 })
         }
     }
 }
