@@ -202,6 +202,11 @@ impl Daemon<'_> {
         if wake.summary {
             self.summary();
         }
+        // While idle or during an outage nothing is sent: hand the last path (history) to
+        // subscribers that joined since (a restarted simulator) on every wake anyway.
+        if let Err(e) = self.paths.refresh() {
+            debug!("cannot refresh the path topic: {e:#}");
+        }
     }
 
     fn take_goal(&mut self) -> bool {
