@@ -31,7 +31,7 @@ pub use message::{CapacityError, Message, MessageError, MessageErrorKind};
 pub use obstacles::{MAX_OBSTACLES, OBSTACLES_DYNAMIC, ObstacleSnapshot, ObstacleWire};
 pub use path::{
     ALGORITHM_AVOA, ALGORITHM_EXACT, ALGORITHM_GWO, ALGORITHM_HHO, ALGORITHM_HHO_AVOA,
-    ALGORITHM_NONE, ALGORITHM_SCA, ALGORITHM_WOA, MAX_WAYPOINTS, PATH_NO_PATH, PATH_OK,
+    ALGORITHM_NONE, ALGORITHM_SCA, ALGORITHM_WOA, MAX_WAYPOINTS, PATH_NO_PATH, PATH_OK, PATH_STALE,
     PATH_UNSAFE, PlannedPath, algorithm_code, algorithm_name,
 };
 pub use robot_state::{

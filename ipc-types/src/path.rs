@@ -45,6 +45,9 @@ pub const PATH_OK: u32 = 0;
 pub const PATH_UNSAFE: u32 = 1;
 /// The goal is unreachable (e.g. enclosed, or start/goal inside an obstacle).
 pub const PATH_NO_PATH: u32 = 2;
+/// The planner has had no fresh obstacle snapshot for its stale age: the last path is
+/// re-published with this status, and must not be followed.
+pub const PATH_STALE: u32 = 3;
 
 /// No optimizer ran (e.g. `PATH_NO_PATH` decided up front).
 pub const ALGORITHM_NONE: u32 = 0;
@@ -207,7 +210,7 @@ impl Message for PlannedPath {
         Header::check_stamp("obstacles_stamp_ns", self.obstacles_stamp_ns, now_ns, tol)?;
         Header::check_stamp("state_stamp_ns", self.state_stamp_ns, now_ns, tol)?;
         message::count_fits("count", self.count, MAX_WAYPOINTS)?;
-        if self.status > PATH_NO_PATH {
+        if self.status > PATH_STALE {
             return Err(MessageError::UnknownCode {
                 field: "status",
                 value: self.status,

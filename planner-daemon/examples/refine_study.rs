@@ -81,7 +81,7 @@ fn main() {
         let mut fz = pm.cost(&z);
         let mut cs = CmaScratch::new(6);
         let mut rng = planner_daemon::optim::Rng::seed_from_u64(0);
-        let u = polish(&pm, &mut z, &mut fz, 20000, &mut cs, &mut rng);
+        let u = polish(&pm, &mut z, &mut fz, 20000, &mut cs, &mut rng, &mut || true);
         let e = p.evaluate(&z);
         println!(
             "from SPEC vector: CMA({u}) gap {:+.3}% clr {:+.4} z {:?}",
@@ -114,7 +114,7 @@ fn main() {
             let mut fz = sm.cost(&z);
             let mut cs = CmaScratch::new(6);
             let mut rng = planner_daemon::optim::Rng::seed_from_u64(0);
-            let u = polish(&sm, &mut z, &mut fz, 6000, &mut cs, &mut rng);
+            let u = polish(&sm, &mut z, &mut fz, 6000, &mut cs, &mut rng, &mut || true);
             let e = p.evaluate(&z);
             println!(
                 "smooth rho {rho:e} margin {margin}: CMA({u}) gap {:+.3}% clr {:+.4} feas {}",
@@ -141,7 +141,7 @@ fn main() {
             let mut fz = pm.cost(&z);
             let mut cs = CmaScratch::new(6);
             let mut rng = planner_daemon::optim::Rng::seed_from_u64(0);
-            let u = polish(&pm, &mut z, &mut fz, 5000, &mut cs, &mut rng);
+            let u = polish(&pm, &mut z, &mut fz, 5000, &mut cs, &mut rng, &mut || true);
             let e = p.evaluate(&z);
             println!(
                 "warp margin {margin} a {a:+.1}: fit gap {:+.3}% clr {:+.3} -> CMA({u}) gap {:+.3}% clr {:+.4}",
@@ -170,7 +170,7 @@ fn main() {
             let mut usedc = 0;
             let mut trace = String::new();
             for _ in 0..15 {
-                usedc += polish(&pm, &mut zc, &mut fc, 5000, &mut cs, &mut rng);
+                usedc += polish(&pm, &mut zc, &mut fc, 5000, &mut cs, &mut rng, &mut || true);
                 trace += &format!(" {:.3}", 100.0 * (p.evaluate(&zc).length / exact - 1.0));
             }
             println!("   restarts:{trace}");

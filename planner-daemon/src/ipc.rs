@@ -24,10 +24,9 @@ use crate::planner::{Plan, World};
 
 /// Status of the last path re-published when the obstacle feed went silent (the robot stops).
 ///
-/// `ipc-types` has no dedicated "stale" code (its `validate` rejects codes above
-/// [`PATH_NO_PATH`]), so the re-published path is flagged [`PATH_UNSAFE`]: every receiver
-/// already stops on it. Receivers tell it from a fresh plan by its unchanged `obstacles_seq`.
-pub const STALE_STATUS: u32 = PATH_UNSAFE;
+/// The re-published path keeps its `obstacles_seq`, so receivers also see which snapshot it
+/// was planned on.
+pub const STALE_STATUS: u32 = ipc_types::PATH_STALE;
 
 /// The obstacles of a received snapshot as discs, after [`ObstacleSnapshot::validate`].
 pub fn obstacle_discs(snapshot: &ObstacleSnapshot, now_ns: u64) -> Result<Vec<Disc>, MessageError> {

@@ -303,8 +303,13 @@ impl Planner {
         let mut evals = outcome.evals;
         let mut convergence = outcome.convergence;
         if local {
-            let cap = refine_evals(budget, &outcome.elapsed, outcome.evals, t0.elapsed());
-            if cap > 0 {
+            let cap = refine_evals(budget, outcome.evals);
+            let deadline = match budget {
+                Budget::Time(d) => Some(d),
+                _ => None,
+            };
+            let mut keep_going = || deadline.is_none_or(|d| t0.elapsed() < d);
+            if cap > 0 && keep_going() {
                 let smooth = SmoothCost::new(
                     &report,
                     self.cfg.refined.polish_rho,
@@ -319,6 +324,7 @@ impl Planner {
                     cap,
                     &mut self.scratch,
                     &mut self.rng,
+                    &mut keep_going,
                 );
                 if better(&report.evaluate(&zp), &report.evaluate(&z)) {
                     z = zp;
@@ -432,29 +438,15 @@ fn split_budget(budget: Budget, share: f64) -> Budget {
     }
 }
 
-/// How many evaluations the local refinement may spend after the swarm used `swarm_evals`
-/// in `swarm_elapsed`, with `spent` of the call's time gone.
-fn refine_evals(
-    budget: Budget,
-    swarm_elapsed: &Duration,
-    swarm_evals: u64,
-    spent: Duration,
-) -> u64 {
-    /// Fixed refinement effort when the budget counts iterations.
-    const ITERATION_BUDGET_REFINE_EVALS: u64 = 2_000;
+/// How many evaluations the polish may spend after the swarm used `swarm_evals`; a time
+/// budget instead stops the polish at the deadline.
+fn refine_evals(budget: Budget, swarm_evals: u64) -> u64 {
+    /// Fixed polish effort when the budget counts iterations.
+    const ITERATION_BUDGET_POLISH_EVALS: u64 = 2_000;
     match budget {
-        Budget::Iterations(_) => ITERATION_BUDGET_REFINE_EVALS,
+        Budget::Iterations(_) => ITERATION_BUDGET_POLISH_EVALS,
         Budget::Evaluations(e) => e.saturating_sub(swarm_evals),
-        Budget::Time(d) => {
-            let left = d.saturating_sub(spent).as_secs_f64();
-            let per_eval = swarm_elapsed.as_secs_f64() / swarm_evals.max(1) as f64;
-            if per_eval <= 0.0 {
-                0
-            } else {
-                // The surrogate costs about twice a swarm evaluation.
-                (left / per_eval * 0.45) as u64
-            }
-        }
+        Budget::Time(_) => u64::MAX,
     }
 }
 

@@ -304,6 +304,7 @@ impl Sim {
         match path.status {
             PATH_OK if self.points.len() >= 2 => Ok(()),
             PATH_UNSAFE => Err(StopReason::Unsafe),
+            ipc_types::PATH_STALE => Err(StopReason::Stale),
             _ => Err(StopReason::NoPath), // PATH_NO_PATH, or OK with under two waypoints
         }
     }

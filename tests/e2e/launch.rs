@@ -14,6 +14,7 @@ fn launch_json_summary_on_static_scenario() {
         .args(["--json", "--timeout-s", "60"])
         .args(["--namespace", &unique_name("e2e_launch")])
         .args(["--iox-prefix", &unique_name("iox_launch")]);
+    let _machine = crate::support::exclusive();
     let mut p = Proc::spawn("launch", cmd, false).expect("spawn launch");
     let status = p
         .wait_timeout(std::time::Duration::from_secs(90))

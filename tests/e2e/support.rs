@@ -29,6 +29,16 @@ pub struct Trip {
     pub exits: Vec<(String, String)>,
 }
 
+/// End-to-end runs share two cores: one system at a time keeps planning times honest.
+static ONE_SYSTEM_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Holds the machine for one end-to-end run (poisoning by a failed test is ignored).
+pub fn exclusive() -> std::sync::MutexGuard<'static, ()> {
+    ONE_SYSTEM_AT_A_TIME
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+}
+
 /// Starts the system, observes until `stop` says so (or `timeout`, or a daemon exits), then
 /// SIGTERMs every daemon and records how each exited.
 pub fn run_trip(
@@ -36,6 +46,7 @@ pub fn run_trip(
     timeout: Duration,
     mut stop: impl FnMut(&Record) -> bool,
 ) -> Trip {
+    let _machine = exclusive();
     let mut system = System::start(cfg).expect("start the three daemons");
     let started = Instant::now();
     let mut reason = String::from("stop condition");

@@ -177,6 +177,7 @@ impl Record {
 /// What the tick callback may do besides reading the record.
 pub struct Control {
     goal: Option<Topic<Goal>>,
+    goal_seq: u64,
 }
 
 impl Control {
@@ -184,12 +185,13 @@ impl Control {
     pub fn send_goal(&mut self, p: Point2) -> Result<u64> {
         let topic = self
             .goal
-            .as_mut()
+            .as_ref()
             .context("this observer does not publish goals")?;
-        let header = topic.next_header();
-        let seq = header.seq;
+        // Goal sequence numbers start at 1: 0 is the scenario's own goal.
+        self.goal_seq += 1;
+        let seq = self.goal_seq;
         topic
-            .send(&Goal::new(header, p))
+            .send(&Goal::new(ipc_types::Header::now(seq), p))
             .map_err(|e| anyhow::anyhow!("send goal: {e}"))?;
         Ok(seq)
     }
@@ -242,6 +244,7 @@ pub fn observe(
         } else {
             None
         },
+        goal_seq: 0,
     };
     let waitset = WaitSetBuilder::new()
         .create::<ipc::Service>()

@@ -48,8 +48,13 @@ impl CmaScratch {
     }
 }
 
+/// How many evaluations pass between two calls of the `keep_going` check of [`polish`].
+pub const CHECK_EVERY: u64 = 16;
+
 /// Polishes `x` (cost `fx`) with at most `max_evals` calls of `f`; returns the calls used.
 /// `x`/`fx` only change to a point at least as good (ties accepted, as the paper does).
+/// `keep_going` is asked every [`CHECK_EVERY`] evaluations (a caller's deadline, say); the
+/// polish stops when it returns false.
 pub fn polish(
     f: &dyn Objective,
     x: &mut [f64],
@@ -57,6 +62,7 @@ pub fn polish(
     max_evals: u64,
     s: &mut CmaScratch,
     rng: &mut Rng,
+    keep_going: &mut dyn FnMut() -> bool,
 ) -> u64 {
     let d = s.d;
     if x.len() != d || f.dim() != d || d == 0 {
@@ -87,6 +93,9 @@ pub fn polish(
 
     let mut evals = 0;
     while evals < max_evals && sigma > s.min_sigma * range {
+        if evals % CHECK_EVERY == 0 && !keep_going() {
+            break;
+        }
         for zj in s.z.iter_mut() {
             *zj = rng.sample(StandardNormal);
         }
@@ -180,7 +189,7 @@ mod tests {
         let mut s = CmaScratch::new(6);
         s.initial_sigma = 0.05;
         let mut rng = Rng::seed_from_u64(1);
-        let used = polish(&f, &mut x, &mut fx, 60_000, &mut s, &mut rng);
+        let used = polish(&f, &mut x, &mut fx, 60_000, &mut s, &mut rng, &mut || true);
         assert!(used <= 60_000);
         assert!(fx < 1e-8, "rosenbrock 6-D after {used} evals: {fx}");
     }
@@ -193,7 +202,10 @@ mod tests {
         let mut fx = before;
         let mut s = CmaScratch::new(6);
         let mut rng = Rng::seed_from_u64(2);
-        assert_eq!(polish(&f, &mut x, &mut fx, 37, &mut s, &mut rng), 37);
+        assert_eq!(
+            polish(&f, &mut x, &mut fx, 37, &mut s, &mut rng, &mut || true),
+            37
+        );
         assert!(fx <= before);
         assert_eq!(fx, f.cost(&x));
     }
@@ -212,11 +224,36 @@ mod tests {
                 2000,
                 &mut s,
                 &mut Rng::seed_from_u64(seed),
+                &mut || true,
             );
             (x, fx)
         };
         assert_eq!(run(7).1.to_bits(), run(7).1.to_bits());
         assert_ne!(run(7).0, run(8).0);
+    }
+
+    #[test]
+    fn polish_stops_when_told() {
+        let f = Sphere::shifted(6, 3.0);
+        let mut x = vec![0.5; 6];
+        let mut fx = f.cost(&x);
+        let mut s = CmaScratch::new(6);
+        let mut checks = 0;
+        let mut stop_after_two = || {
+            checks += 1;
+            checks <= 2
+        };
+        let mut rng = Rng::seed_from_u64(3);
+        let used = polish(
+            &f,
+            &mut x,
+            &mut fx,
+            10_000,
+            &mut s,
+            &mut rng,
+            &mut stop_after_two,
+        );
+        assert_eq!(used, 2 * CHECK_EVERY);
     }
 
     #[test]
