@@ -5,9 +5,12 @@
 //! - [`PATH_NO_PATH`] when the goal lies inside an inflated obstacle, or when the exact solver
 //!   found no path although the start is free (the goal is walled in);
 //! - [`PATH_OK`] only when the published polyline has at least two finite waypoints and its
-//!   clearance to the *inflated* obstacles is `>= 0` (collision-free);
-//! - [`PATH_UNSAFE`] otherwise, e.g. a start inside an inflated obstacle (the planner still
-//!   plans, the cost pushes the path out, but the path cannot be collision-free).
+//!   clearance to the *inflated* obstacles is `>= 0` (collision-free) — or, when the robot
+//!   has drifted into the margin (its start is inside an inflated obstacle but outside the
+//!   obstacle itself), when the path never goes deeper into the margin than its start, so the
+//!   robot can always leave;
+//! - [`PATH_UNSAFE`] otherwise, e.g. a path that enters the margin, or a start inside an
+//!   obstacle itself.
 //!
 //! A path that is not collision-free is never published as OK. Nothing here reads the clock,
 //! logs or touches iceoryx2: the daemon passes stamps and measured times in.
@@ -85,11 +88,36 @@ pub fn path_status(
         return PATH_NO_PATH;
     }
     let finite = waypoints.iter().all(|p| p.x.is_finite() && p.y.is_finite());
-    if waypoints.len() >= 2 && finite && inflated_clearance(world, clearance, waypoints) >= 0.0 {
+    // A robot that has drifted into the margin (start closer than `clearance` to an
+    // obstacle, but not touching it) may follow a path that never goes deeper into the
+    // margin than where it stands; otherwise it could never leave.
+    let start = start_clearance(world, clearance);
+    let allowed = if start >= 0.0 {
+        0.0
+    } else if start > -clearance {
+        start - START_DEPTH_TOLERANCE
+    } else {
+        return PATH_UNSAFE;
+    };
+    if waypoints.len() >= 2 && finite && inflated_clearance(world, clearance, waypoints) >= allowed
+    {
         PATH_OK
     } else {
         PATH_UNSAFE
     }
+}
+
+/// Rounding allowance (m) when a path starts inside the margin: its first segment may not
+/// be measurably deeper than its start.
+const START_DEPTH_TOLERANCE: f64 = 1e-6;
+
+/// Clearance of the path's start to the obstacles inflated by `clearance` (negative inside).
+fn start_clearance(world: &World<'_>, clearance: f64) -> f64 {
+    world
+        .obstacles
+        .iter()
+        .map(|d| d.centre().dist(world.start) - d.r - clearance)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Clearance of the polyline through `waypoints` to the obstacles inflated by `clearance`.

@@ -256,7 +256,7 @@ fn a_goal_inside_an_inflated_obstacle_is_no_path() {
 }
 
 #[test]
-fn a_start_inside_an_inflated_obstacle_plans_and_is_unsafe_not_no_path() {
+fn a_start_inside_the_margin_may_leave_it_but_not_go_deeper() {
     // The robot sits 0.1 m from an obstacle's boundary: inside the 0.3 m clearance.
     let obstacles = [Disc::new(0.0, 0.9, 0.8)];
     let w = World {
@@ -279,9 +279,24 @@ fn a_start_inside_an_inflated_obstacle_plans_and_is_unsafe_not_no_path() {
         &provenance(),
         TIMING,
     );
-    assert_eq!(sut.status, PATH_UNSAFE);
+    assert_eq!(
+        sut.status, PATH_OK,
+        "a path out of the margin is followable"
+    );
     assert!(sut.min_clearance_m < 0.0);
-    assert_eq!(sut.count, 100);
+    // Straight away from the obstacle: never deeper than the start.
+    let away = line(w.start, w.goal, 10);
+    assert_eq!(path_status(&w, CLEARANCE, None, &away), PATH_OK);
+    // Towards the obstacle: deeper into the margin than the start.
+    let closer = vec![w.start, Point2::new(0.0, 0.05), Point2::new(4.0, 0.0)];
+    assert_eq!(path_status(&w, CLEARANCE, None, &closer), PATH_UNSAFE);
+    // A start inside the obstacle itself is never OK.
+    let touching = World {
+        start: Point2::new(0.0, 0.2),
+        ..w
+    };
+    let away = line(touching.start, touching.goal, 10);
+    assert_eq!(path_status(&touching, CLEARANCE, None, &away), PATH_UNSAFE);
 }
 
 #[test]
