@@ -1,5 +1,6 @@
 //! System harness shared by the end-to-end tests and the launch/soak/montecarlo tools.
 
+pub mod montecarlo;
 pub mod plots;
 pub mod proc;
 pub mod stats;
