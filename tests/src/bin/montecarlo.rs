@@ -70,7 +70,7 @@ struct Args {
     #[arg(long, default_value_t = 0.3)]
     clearance: f64,
     /// Dynamic: simulated time limit per trial (s).
-    #[arg(long, default_value_t = 120.0)]
+    #[arg(long, default_value_t = 60.0)]
     time_limit_s: f64,
     /// Dynamic: simulation step (s).
     #[arg(long, default_value_t = 0.02)]
@@ -78,6 +78,9 @@ struct Args {
     /// Dynamic: replanning period (s); default the scenario's dynamics.period_s.
     #[arg(long)]
     replan_period_s: Option<f64>,
+    /// Dynamic: start every replan from a fresh uniform population (no warm start).
+    #[arg(long)]
+    cold_replans: bool,
     /// The trial drawn in the path and convergence figures.
     #[arg(long, default_value_t = 0)]
     figure_trial: usize,
@@ -206,6 +209,7 @@ fn config(a: &Args) -> Result<StudyConfig, String> {
             time_limit_s: a.time_limit_s,
             dt: a.dt,
             replan_period_s: a.replan_period_s,
+            warm_start: !a.cold_replans,
         },
         jobs,
         figure_trial: a.figure_trial,

@@ -148,6 +148,33 @@ pub fn table3_paragraph(r: &ModeResult, s: &ModeStats, trials: usize) -> String 
         );
     }
     let _ = write!(t, ". ");
+    if mode == Mode::Dynamic {
+        let stalled: Vec<String> = s
+            .algorithms
+            .iter()
+            .filter(|a| a.reached_fraction < 1.0)
+            .map(|a| {
+                let d: Vec<f64> = r
+                    .of(a.contender)
+                    .filter(|x| x.reached == Some(false))
+                    .filter_map(|x| x.goal_distance)
+                    .collect();
+                format!(
+                    "{} {} of {trials} (median final distance to the goal {:.2} m)",
+                    a.contender,
+                    d.len(),
+                    crate::stats::Summary::of(&d).median
+                )
+            })
+            .collect();
+        if !stalled.is_empty() {
+            let _ = write!(
+                t,
+                "Trials that did not reach the goal within the time limit (their duration is the limit): {}. ",
+                stalled.join(", ")
+            );
+        }
+    }
     if let Some(rf) = s.get(Contender::Refined)
         && let Some(b) = strongest(s, |c| c != Contender::Refined, mean_length)
     {

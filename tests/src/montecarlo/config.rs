@@ -151,17 +151,21 @@ pub struct DynamicParams {
     pub dt: f64,
     /// Replanning period (s); `None`: the scenario's `dynamics.period_s` (0.2 s without one).
     pub replan_period_s: Option<f64>,
+    /// Start every replan from the previous final population (SPEC §4); `false`: cold replans.
+    pub warm_start: bool,
 }
 
 impl Default for DynamicParams {
-    /// Robot radius 0.2 m, planner clearance 0.3 m, 120 s limit, dt 20 ms, replan every period.
+    /// Robot radius 0.2 m, planner clearance 0.3 m, 60 s limit, dt 20 ms, replan every
+    /// period with warm start.
     fn default() -> Self {
         Self {
             robot_radius: 0.2,
             clearance: 0.3,
-            time_limit_s: 120.0,
+            time_limit_s: 60.0,
             dt: 0.02,
             replan_period_s: None,
+            warm_start: true,
         }
     }
 }

@@ -3,7 +3,7 @@
 //! The clock is simulated: step `i` is time `i·dt`, nothing reads the wall clock for a
 //! decision (only `elapsed_ms` is measured, for the record). At every step, in this order:
 //! the obstacles take their SPEC §6 step when a motion period has passed (`ObstacleField`
-//! seeded with k); the planner (warm start on, the mode's budget) replans from the robot's
+//! seeded with k); the planner (warm start on unless switched off, the mode's budget) replans from the robot's
 //! ground-truth position to the goal when a replanning period has passed (at once: planning
 //! takes no simulated time); the pure-pursuit follower gives a command along the latest path;
 //! `reached` ends the trial; otherwise the DWMR moves by the exact arc for `dt` and the robot
@@ -52,7 +52,7 @@ pub fn run_dynamic(
     let mut follower =
         Follower::new(FollowerParams::default(), drive).map_err(|e| setup_err(&e))?;
     let mut judge = CollisionCounter::new(params.robot_radius).map_err(|e| setup_err(&e))?;
-    let mut planner = planner(setup, params.clearance, true, k as u64)?;
+    let mut planner = planner(setup, params.clearance, params.warm_start, k as u64)?;
 
     let steps_of = |period: f64| ((period / params.dt).round() as u64).max(1);
     let motion_steps = steps_of(dynamics.map_or(FALLBACK_PERIOD_S, |d| d.period_s));
@@ -133,6 +133,7 @@ pub fn run_dynamic(
         min_clearance: judge.min_clearance(),
         collisions,
         reached: Some(reached),
+        goal_distance: Some(pose.position().dist(goal)),
         replans,
         evals,
         iterations,
@@ -147,4 +148,76 @@ pub fn run_dynamic(
         end_time_s: time,
     });
     Ok(TrialOutput { record, figure })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::montecarlo::config::Contender;
+    use ipc_types::scenario::Scenario;
+    use planner_daemon::optim::Budget;
+
+    const OPEN: &str = r#"
+name = "open"
+bounds = [-10.0, 10.0]
+start = [0.0, 0.0]
+goal = [6.0, 0.0]
+start_heading = 0.0
+start_jitter = 0.0
+goal_jitter = 0.0
+[dynamics]
+period_s = 0.2
+radius = 0.5
+max_step = 0.1
+[[obstacles]]
+x = 3.0
+y = 6.0
+r = 1.0
+"#;
+
+    #[test]
+    fn open_field_is_driven_nearly_straight_and_within_the_speed_limit() {
+        let scn = Scenario::parse(OPEN, "open.toml").unwrap();
+        let setup = TrialSetup {
+            scenario: &scn,
+            contender: Contender::Refined,
+            budget: Budget::Evaluations(500),
+            agents: 20,
+            keep_figure: true,
+        };
+        let out = run_dynamic(&setup, 0, &DynamicParams::default()).unwrap();
+        let r = out.record;
+        assert_eq!(r.reached, Some(true));
+        assert_eq!(r.collisions, 0);
+        assert!(r.length >= 6.0 - 0.05 && r.length < 6.3, "{}", r.length);
+        assert!(r.duration >= r.length / 0.5 && r.duration < 20.0, "{}", r.duration);
+        assert!((r.exact_length.unwrap() - 6.0).abs() < 1e-9);
+        assert!(r.replans >= (r.duration / 0.2).floor() as u64);
+        let fig = out.figure.unwrap();
+        assert!(fig.path.last().unwrap().dist(scn.goal) <= 0.05 + 1e-9);
+        assert_eq!(fig.end_time_s, r.duration);
+        // The obstacle wandered but stayed within 0.5 m of home.
+        let o = fig.obstacles[0];
+        assert!(o.centre().dist(scn.obstacles[0].centre()) <= 0.5 + 1e-12);
+    }
+
+    #[test]
+    fn time_limit_stops_an_unreached_trial() {
+        let scn = Scenario::parse(OPEN, "open.toml").unwrap();
+        let setup = TrialSetup {
+            scenario: &scn,
+            contender: Contender::HYBRID,
+            budget: Budget::Evaluations(100),
+            agents: 10,
+            keep_figure: false,
+        };
+        let params = DynamicParams {
+            time_limit_s: 2.0,
+            ..DynamicParams::default()
+        };
+        let r = run_dynamic(&setup, 1, &params).unwrap().record;
+        assert_eq!(r.reached, Some(false));
+        assert!(!r.feasible);
+        assert!((r.duration - 2.0).abs() < 1e-9 && r.length <= 1.0 + 1e-9);
+    }
 }

@@ -102,6 +102,7 @@ fn run_json(study: &Study, wall_s: Option<f64>) -> serde_json::Value {
             "time_limit_s": d.time_limit_s,
             "dt": d.dt,
             "replan_period_s": d.replan_period_s,
+            "warm_start": d.warm_start,
         },
         "modes": modes,
         "wall_s": wall_s,

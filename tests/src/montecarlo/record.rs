@@ -11,7 +11,7 @@ use ipc_types::{Disc, Point2};
 use super::config::{Contender, Mode};
 
 /// The columns of `trials.csv`, in order.
-pub const CSV_COLUMNS: [&str; 23] = [
+pub const CSV_COLUMNS: [&str; 24] = [
     "mode",
     "algorithm",
     "variant",
@@ -29,6 +29,7 @@ pub const CSV_COLUMNS: [&str; 23] = [
     "min_clearance",
     "collisions",
     "reached",
+    "goal_distance",
     "replans",
     "evals",
     "iterations",
@@ -74,6 +75,8 @@ pub struct TrialRecord {
     pub collisions: u64,
     /// Dynamic: the goal was reached within the time limit; `None` in static mode.
     pub reached: Option<bool>,
+    /// Dynamic: distance from the robot's final position to the goal (m); `None` in static mode.
+    pub goal_distance: Option<f64>,
     /// Planning calls (1 in static mode).
     pub replans: u64,
     /// Objective evaluations over all planning calls.
@@ -159,6 +162,8 @@ pub fn to_csv(records: &[TrialRecord]) -> String {
         if let Some(reached) = r.reached {
             let _ = write!(out, "{reached}");
         }
+        out.push(',');
+        opt(&mut out, r.goal_distance);
         let _ = write!(out, ",{},{},{},", r.replans, r.evals, r.iterations);
         num(&mut out, r.elapsed_ms);
         out.push(',');
@@ -192,6 +197,7 @@ mod tests {
             min_clearance: -0.001,
             collisions: 1,
             reached: None,
+            goal_distance: None,
             replans: 1,
             evals: 40_000,
             iterations: 200,
@@ -206,7 +212,7 @@ mod tests {
         assert_eq!(fields.len(), CSV_COLUMNS.len());
         assert_eq!(
             lines[1],
-            "static,woa,paper,3,3,0.5,2,6,-1.25,8,16.5,8,true,false,-0.001,1,,1,40000,200,99.5,,"
+            "static,woa,paper,3,3,0.5,2,6,-1.25,8,16.5,8,true,false,-0.001,1,,,1,40000,200,99.5,,"
         );
     }
 }

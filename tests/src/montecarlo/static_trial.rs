@@ -88,6 +88,7 @@ pub fn run_static(
         min_clearance: e.min_clearance,
         collisions: obstacles_entered(&plan.waypoints, &scn.obstacles, clearance),
         reached: None,
+        goal_distance: None,
         replans: 1,
         evals: plan.evals,
         iterations: plan.iterations as u64,
