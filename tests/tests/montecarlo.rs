@@ -2,12 +2,13 @@
 //! independent of `--jobs`, no collision-free static path shorter than the exact one, and
 //! bad flags rejected with one line and exit code 2.
 
+#![allow(clippy::unwrap_used)] // test helpers, like the tests, may unwrap
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use harness::montecarlo::{
-    CSV_COLUMNS, DynamicParams, Mode, ModeRun, StudyConfig, run_study, to_csv,
-    write_outputs,
+    CSV_COLUMNS, DynamicParams, Mode, ModeRun, StudyConfig, run_study, to_csv, write_outputs,
 };
 use ipc_types::scenario::Scenario;
 use planner_daemon::optim::Budget;
@@ -118,8 +119,13 @@ fn small_run_writes_consistent_files_and_does_not_depend_on_jobs() {
             .collect();
         assert_eq!(lengths.len(), TRIALS);
         let mean = lengths.iter().sum::<f64>() / TRIALS as f64;
-        let json_mean = m["algorithms"]["hybrid"]["length"]["mean"].as_f64().unwrap();
-        assert!((mean - json_mean).abs() <= 1e-12 * mean, "{mean} vs {json_mean}");
+        let json_mean = m["algorithms"]["hybrid"]["length"]["mean"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (mean - json_mean).abs() <= 1e-12 * mean,
+            "{mean} vs {json_mean}"
+        );
     }
 
     // Static: a collision-free polyline is a path for the point robot, so never shorter than
@@ -159,10 +165,16 @@ fn small_run_writes_consistent_files_and_does_not_depend_on_jobs() {
         let svg = std::fs::read_to_string(f).unwrap();
         assert!(svg.contains("<svg") && svg.len() > 1000, "{f:?}");
         let name = f.file_name().unwrap().to_str().unwrap();
-        assert!(report.contains(&format!("(figures/{name})")), "{name} not linked");
+        assert!(
+            report.contains(&format!("(figures/{name})")),
+            "{name} not linked"
+        );
     }
     for alg in ALGS {
-        assert!(report.contains(&format!("| {alg} |")), "{alg} missing from report");
+        assert!(
+            report.contains(&format!("| {alg} |")),
+            "{alg} missing from report"
+        );
     }
     assert!(report.contains("Table 3") && report.contains("Table 4"));
     let conv = std::fs::read_to_string(dir.join("convergence.csv")).unwrap();
@@ -188,7 +200,10 @@ fn run_bin(args: &[&str]) -> (Option<i32>, String) {
         .args(args)
         .output()
         .unwrap();
-    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 #[test]

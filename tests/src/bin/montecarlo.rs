@@ -34,12 +34,16 @@ struct Args {
     #[arg(long, default_value_t = 50)]
     trials: usize,
     /// Comma-separated: hybrid,hho,avoa,woa,gwo,sca,refined.
-    #[arg(long, value_delimiter = ',', default_value = "hybrid,hho,avoa,woa,gwo,sca,refined")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "hybrid,hho,avoa,woa,gwo,sca,refined"
+    )]
     algorithms: Vec<Contender>,
     /// Wall-time budget per plan and per replan (ms); NOT reproducible. 10000 = the paper.
     #[arg(long, group = "budget")]
     budget_ms: Option<f64>,
-    /// Evaluation budget per plan and per replan (default: 40000 static, 8000 dynamic).
+    /// Evaluation budget per plan and per replan (default: 100000 static, 10000 dynamic).
     #[arg(long, group = "budget")]
     max_evals: Option<u64>,
     /// Wall-time budget per dynamic replan (ms), overriding --budget-ms / --max-evals there.
@@ -223,8 +227,10 @@ fn run(cfg: &StudyConfig, out: &Path) -> Result<(), String> {
     let bar = std::io::stderr().is_terminal().then(|| {
         let bar = ProgressBar::new(0);
         bar.set_style(
-            ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} trials ({eta} left)")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} trials ({eta} left)",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
         bar
     });

@@ -92,7 +92,10 @@ pub fn table3_paragraph(r: &ModeResult, s: &ModeStats, trials: usize) -> String 
         paper_order(&pl, &present)
     );
     let Some(h) = s.get(Contender::HYBRID) else {
-        let _ = write!(t, "The hybrid did not run here, so there is nothing to compare.");
+        let _ = write!(
+            t,
+            "The hybrid did not run here, so there is nothing to compare."
+        );
         return t;
     };
     let _ = write!(
@@ -103,7 +106,12 @@ pub fn table3_paragraph(r: &ModeResult, s: &ModeStats, trials: usize) -> String 
         our_order(s, mean_length)
     );
     for (what, metric, paper_pct, lower) in [
-        ("length", mean_length as fn(&AlgorithmStats) -> f64, il, "shorter"),
+        (
+            "length",
+            mean_length as fn(&AlgorithmStats) -> f64,
+            il,
+            "shorter",
+        ),
         ("duration", mean_duration, id, "faster"),
     ] {
         let (rank, n) = rank_of(s, Contender::HYBRID, metric);
@@ -111,7 +119,11 @@ pub fn table3_paragraph(r: &ModeResult, s: &ModeStats, trials: usize) -> String 
             continue;
         };
         let x = improvement(metric(h), metric(b));
-        let verdict = if rank == 1 { "agrees with" } else { "disagrees with" };
+        let verdict = if rank == 1 {
+            "agrees with"
+        } else {
+            "disagrees with"
+        };
         let _ = write!(
             t,
             "By mean {what} the hybrid ranks {rank} of {n} paper-variant algorithms, which {verdict} the paper \
@@ -119,10 +131,19 @@ pub fn table3_paragraph(r: &ModeResult, s: &ModeStats, trials: usize) -> String 
             b.contender,
             metric(b),
             x.abs(),
-            if x >= 0.0 { lower } else if lower == "shorter" { "longer" } else { "slower" },
+            if x >= 0.0 {
+                lower
+            } else if lower == "shorter" {
+                "longer"
+            } else {
+                "slower"
+            },
         );
     }
-    let rows = r.records.iter().filter(|x| x.contender != Contender::Refined);
+    let rows = r
+        .records
+        .iter()
+        .filter(|x| x.contender != Contender::Refined);
     let (mut n, mut bad) = (0, 0);
     for x in rows {
         n += 1;
@@ -195,10 +216,17 @@ pub fn table3_paragraph(r: &ModeResult, s: &ModeStats, trials: usize) -> String 
 /// The paragraph after the Table 4 analogue.
 pub fn table4_paragraph(mode: Mode, s: &ModeStats, trials: usize) -> String {
     let pp = paper::p_values(mode);
-    let paper_ps: Vec<f64> = pp.values.iter().map(|v| v.1).filter(|p| p.is_finite()).collect();
+    let paper_ps: Vec<f64> = pp
+        .values
+        .iter()
+        .map(|v| v.1)
+        .filter(|p| p.is_finite())
+        .collect();
     let (lo, hi) = paper_ps
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(*p), b.max(*p)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(*p), b.max(*p))
+        });
     let mut t = String::new();
     let _ = write!(
         t,
@@ -225,7 +253,13 @@ pub fn table4_paragraph(mode: Mode, s: &ModeStats, trials: usize) -> String {
                 worse.push(item);
             }
         }
-        let list = |v: &[String]| if v.is_empty() { "none".to_string() } else { v.join(", ") };
+        let list = |v: &[String]| {
+            if v.is_empty() {
+                "none".to_string()
+            } else {
+                v.join(", ")
+            }
+        };
         let _ = write!(
             t,
             "On {what}, we find the hybrid significantly lower (p < 0.05, z < 0) than {}, significantly higher \
@@ -235,7 +269,11 @@ pub fn table4_paragraph(mode: Mode, s: &ModeStats, trials: usize) -> String {
             list(&same)
         );
     }
-    if let Some(v) = s.versus_hybrid.iter().find(|v| v.contender == Contender::Refined) {
+    if let Some(v) = s
+        .versus_hybrid
+        .iter()
+        .find(|v| v.contender == Contender::Refined)
+    {
         let _ = write!(
             t,
             "The refined hybrid against the paper hybrid: p = {} on length (hybrid {}), {} on duration. ",

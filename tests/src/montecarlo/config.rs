@@ -8,13 +8,15 @@ use ipc_types::scenario::Scenario;
 use planner_daemon::optim::{Algorithm, Budget};
 use planner_daemon::planner::Variant;
 
-/// Evaluations per static plan: about 100 ms of the paper-variant hybrid on the 2-core
-/// development machine (measured with `plan --variant paper --budget-ms 100 --json`, see
+/// Evaluations per static plan: about 100 ms of one free core of the 2-core development
+/// machine (the paper-variant hybrid does about 1000 evaluations per CPU millisecond there;
+/// measured with `plan --variant paper --max-evals 300000` under `/usr/bin/time`, see
 /// `docs/montecarlo.md`).
-pub const DEFAULT_STATIC_EVALS: u64 = 40_000;
+pub const DEFAULT_STATIC_EVALS: u64 = 100_000;
 
-/// Evaluations per dynamic replan: about 20 ms of the paper-variant hybrid on the same machine.
-pub const DEFAULT_REPLAN_EVALS: u64 = 8_000;
+/// Evaluations per dynamic replan: about 10 ms of one free core. The 20 ms of issue 4 (20 000
+/// evaluations) made the default study too slow for 15 minutes on 2 cores, so it was halved.
+pub const DEFAULT_REPLAN_EVALS: u64 = 10_000;
 
 /// One optimizer of the comparison: a paper-variant algorithm, or the refined hybrid.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -119,7 +121,9 @@ impl FromStr for Mode {
         match s.trim().to_ascii_lowercase().as_str() {
             "static" => Ok(Self::Static),
             "dynamic" => Ok(Self::Dynamic),
-            other => Err(format!("unknown mode `{other}` (expected static or dynamic)")),
+            other => Err(format!(
+                "unknown mode `{other}` (expected static or dynamic)"
+            )),
         }
     }
 }

@@ -33,6 +33,13 @@ pub enum DynamicError {
 /// Replanning period used when neither the flag nor the scenario gives one (s).
 const FALLBACK_PERIOD_S: f64 = 0.2;
 
+/// What is kept of a trial's first replan.
+struct FirstPlan {
+    cost: f64,
+    exact_length: Option<f64>,
+    convergence: Vec<(f64, f64)>,
+}
+
 /// Trial `k` of dynamic mode (see the module docs).
 pub fn run_dynamic(
     setup: &TrialSetup<'_>,
@@ -71,14 +78,14 @@ pub fn run_dynamic(
     let mut path: Vec<Point2> = Vec::new();
     let (mut driven, mut replans, mut evals, mut iterations) = (0.0, 0u64, 0u64, 0u64);
     let mut elapsed_ms = 0.0;
-    let mut first: Option<(f64, Option<f64>, Vec<(f64, f64)>)> = None;
+    let mut first: Option<FirstPlan> = None;
     let mut reached = false;
     let mut step = 0u64;
     while step < max_steps {
-        if step > 0 && step % motion_steps == 0 {
+        if step > 0 && step.is_multiple_of(motion_steps) {
             field.step();
         }
-        if step % replan_steps == 0 {
+        if step.is_multiple_of(replan_steps) {
             let world = World {
                 start: pose.position(),
                 goal,
@@ -98,7 +105,11 @@ pub fn run_dynamic(
                 } else {
                     Vec::new()
                 };
-                first = Some((plan.eval.cost, plan.exact_length, curve));
+                first = Some(FirstPlan {
+                    cost: plan.eval.cost,
+                    exact_length: plan.exact_length,
+                    convergence: curve,
+                });
             }
             path = plan.waypoints;
         }
@@ -116,7 +127,15 @@ pub fn run_dynamic(
         step += 1;
     }
     let time = step as f64 * params.dt;
-    let (cost, exact_length, convergence) = first.unwrap_or((f64::INFINITY, None, Vec::new()));
+    let FirstPlan {
+        cost,
+        exact_length,
+        convergence,
+    } = first.unwrap_or(FirstPlan {
+        cost: f64::INFINITY,
+        exact_length: None,
+        convergence: Vec::new(),
+    });
     let collisions = judge.collisions();
     let record = TrialRecord {
         mode: Mode::Dynamic,
@@ -190,7 +209,11 @@ r = 1.0
         assert_eq!(r.reached, Some(true));
         assert_eq!(r.collisions, 0);
         assert!(r.length >= 6.0 - 0.05 && r.length < 6.3, "{}", r.length);
-        assert!(r.duration >= r.length / 0.5 && r.duration < 20.0, "{}", r.duration);
+        assert!(
+            r.duration >= r.length / 0.5 && r.duration < 20.0,
+            "{}",
+            r.duration
+        );
         assert!((r.exact_length.unwrap() - 6.0).abs() < 1e-9);
         assert!(r.replans >= (r.duration / 0.2).floor() as u64);
         let fig = out.figure.unwrap();

@@ -91,7 +91,9 @@ pub fn write_figures(
     )?;
     add(
         file,
-        format!("{what} of every algorithm in trial {figure_trial}, exact shortest path dashed (paper Fig. {fig_paths})"),
+        format!(
+            "{what} of every algorithm in trial {figure_trial}, exact shortest path dashed (paper Fig. {fig_paths})"
+        ),
     );
 
     let curves: Vec<(&str, &[(f64, f64)])> = result
@@ -100,7 +102,11 @@ pub fn write_figures(
         .map(|(c, f)| (c.name(), f.convergence.as_slice()))
         .collect();
     let file = format!("{m}_convergence.svg");
-    let plan = if mode == Mode::Static { "plan" } else { "first replan" };
+    let plan = if mode == Mode::Static {
+        "plan"
+    } else {
+        "first replan"
+    };
     plot_convergence(
         &dir.join(&file),
         &format!("{m}: convergence, trial {figure_trial} ({plan})"),
@@ -110,7 +116,9 @@ pub fn write_figures(
     )?;
     add(
         file,
-        format!("best cost against evaluations, trial {figure_trial}, {plan} (paper Fig. {fig_conv})"),
+        format!(
+            "best cost against evaluations, trial {figure_trial}, {plan} (paper Fig. {fig_conv})"
+        ),
     );
 
     let values = |f: fn(&super::record::TrialRecord) -> f64| -> Vec<(&'static str, Vec<f64>)> {
@@ -121,14 +129,34 @@ pub fn write_figures(
             .collect()
     };
     let boxes = [
-        ("length", "path length (m)", values(|r| r.length), format!(" (paper Fig. {figs_box_len})")),
-        ("duration", "travel duration (s)", values(|r| r.duration), format!(" (paper Fig. {figs_box_dur})")),
-        ("gap", "gap to the exact shortest path", values(|r| r.gap.unwrap_or(f64::NAN)), String::new()),
+        (
+            "length",
+            "path length (m)",
+            values(|r| r.length),
+            format!(" (paper Fig. {figs_box_len})"),
+        ),
+        (
+            "duration",
+            "travel duration (s)",
+            values(|r| r.duration),
+            format!(" (paper Fig. {figs_box_dur})"),
+        ),
+        (
+            "gap",
+            "gap to the exact shortest path",
+            values(|r| r.gap.unwrap_or(f64::NAN)),
+            String::new(),
+        ),
     ];
     for (key, label, groups, paper) in &boxes {
         let groups: Vec<(&str, &[f64])> = groups.iter().map(|(n, v)| (*n, v.as_slice())).collect();
         let file = format!("{m}_{key}_box.svg");
-        plot_boxes(&dir.join(&file), &format!("{m}: {label} over the trials"), label, &groups)?;
+        plot_boxes(
+            &dir.join(&file),
+            &format!("{m}: {label} over the trials"),
+            label,
+            &groups,
+        )?;
         add(file, format!("box plot of {label} over the trials{paper}"));
     }
 
@@ -147,13 +175,38 @@ pub fn write_figures(
             .iter()
             .map(|a| (a.contender.name(), s(a).std, 0.0))
             .collect();
-        let paper = |n: &str| if pick == 0 { format!(" (paper Fig. {n})") } else { String::new() };
+        let paper = |n: &str| {
+            if pick == 0 {
+                format!(" (paper Fig. {n})")
+            } else {
+                String::new()
+            }
+        };
         let file = format!("{m}_{key}_mean.svg");
-        plot_mean_std(&dir.join(&file), &format!("{m}: mean {label} ± std"), label, &means)?;
-        add(file, format!("mean {label} with ± one standard deviation{}", paper(fig_mean)));
+        plot_mean_std(
+            &dir.join(&file),
+            &format!("{m}: mean {label} ± std"),
+            label,
+            &means,
+        )?;
+        add(
+            file,
+            format!(
+                "mean {label} with ± one standard deviation{}",
+                paper(fig_mean)
+            ),
+        );
         let file = format!("{m}_{key}_std.svg");
-        plot_mean_std(&dir.join(&file), &format!("{m}: standard deviation of {label}"), label, &stds)?;
-        add(file, format!("standard deviation of {label}{}", paper(fig_std)));
+        plot_mean_std(
+            &dir.join(&file),
+            &format!("{m}: standard deviation of {label}"),
+            label,
+            &stds,
+        )?;
+        add(
+            file,
+            format!("standard deviation of {label}{}", paper(fig_std)),
+        );
     }
     Ok(out)
 }

@@ -128,7 +128,10 @@ pub fn write_outputs(study: &Study, dir: &Path, wall_s: Option<f64>) -> Result<(
         .collect();
     write(dir.join("trials.csv"), &to_csv(&records))?;
     let pretty = |v: &serde_json::Value| serde_json::to_string_pretty(v).unwrap_or_default() + "\n";
-    write(dir.join("summary.json"), &pretty(&summary_json(study, &stats)))?;
+    write(
+        dir.join("summary.json"),
+        &pretty(&summary_json(study, &stats)),
+    )?;
     write(dir.join("run.json"), &pretty(&run_json(study, wall_s)))?;
     write(dir.join("convergence.csv"), &convergence_csv(study))?;
     let mut figures = Vec::new();

@@ -145,13 +145,7 @@ pub fn to_csv(records: &[TrialRecord]) -> String {
             r.seed
         );
         for v in [
-            r.start.x,
-            r.start.y,
-            r.goal.x,
-            r.goal.y,
-            r.length,
-            r.duration,
-            r.cost,
+            r.start.x, r.start.y, r.goal.x, r.goal.y, r.length, r.duration, r.cost,
         ] {
             num(&mut out, v);
             out.push(',');

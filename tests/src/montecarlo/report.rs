@@ -18,11 +18,11 @@ pub fn improvement(a: f64, b: f64) -> f64 {
 }
 
 /// The contender among `pool` with the lowest mean of `metric`.
-pub fn strongest<'a>(
-    stats: &'a ModeStats,
+pub fn strongest(
+    stats: &ModeStats,
     pool: impl Fn(Contender) -> bool,
     metric: fn(&AlgorithmStats) -> f64,
-) -> Option<&'a AlgorithmStats> {
+) -> Option<&AlgorithmStats> {
     stats
         .algorithms
         .iter()
@@ -62,7 +62,10 @@ pub fn report_md(study: &Study, stats: &[ModeStats], figures: &[Vec<Figure>]) ->
     let cfg = &study.config;
     let mut md = String::new();
     let names: Vec<&str> = cfg.contenders.iter().map(|c| c.name()).collect();
-    let _ = writeln!(md, "# Monte Carlo study of the hybrid HHO-AVOA and its baselines\n");
+    let _ = writeln!(
+        md,
+        "# Monte Carlo study of the hybrid HHO-AVOA and its baselines\n"
+    );
     let _ = writeln!(
         md,
         "{} trials per mode; algorithms {}; N = {} agents. `hybrid`, `hho`, `avoa`, `woa`, `gwo`, \
@@ -107,7 +110,11 @@ fn mode_section(md: &mut String, study: &Study, r: &ModeResult, s: &ModeStats, f
                  planned path; feasible ⇔ V = 0 at the 100 samples; collision-free ⇔ the sample \
                  polyline clears every obstacle.\n",
                 cfg.static_clearance,
-                if cfg.static_clearance == 0.0 { "the paper's point robot" } else { "a round robot" }
+                if cfg.static_clearance == 0.0 {
+                    "the paper's point robot"
+                } else {
+                    "a round robot"
+                }
             );
         }
         Mode::Dynamic => {
@@ -130,9 +137,17 @@ fn mode_section(md: &mut String, study: &Study, r: &ModeResult, s: &ModeStats, f
         }
     }
     table3(md, r, s);
-    let _ = writeln!(md, "{}\n", compare::table3_paragraph(r, s, study.config.trials));
+    let _ = writeln!(
+        md,
+        "{}\n",
+        compare::table3_paragraph(r, s, study.config.trials)
+    );
     table4(md, s);
-    let _ = writeln!(md, "{}\n", compare::table4_paragraph(mode, s, study.config.trials));
+    let _ = writeln!(
+        md,
+        "{}\n",
+        compare::table4_paragraph(mode, s, study.config.trials)
+    );
     gap_table(md, r, s);
     let _ = writeln!(md, "### Figures\n");
     for f in figs {
@@ -150,7 +165,10 @@ fn capital(s: &str) -> String {
 
 fn table3(md: &mut String, r: &ModeResult, s: &ModeStats) {
     let dynamic = r.mode == Mode::Dynamic;
-    let _ = writeln!(md, "### Table 3 analogue: mean path length and travel duration\n");
+    let _ = writeln!(
+        md,
+        "### Table 3 analogue: mean path length and travel duration\n"
+    );
     let _ = write!(
         md,
         "| algorithm | length mean ± std (m) | length median | duration mean ± std (s) | duration median | feasible | collision-free |"
@@ -179,7 +197,12 @@ fn table3(md: &mut String, r: &ModeResult, s: &ModeStats) {
             pct(a.collision_free_fraction)
         );
         if dynamic {
-            let _ = write!(md, " {} | {:.2} |", pct(a.reached_fraction), a.mean_collisions);
+            let _ = write!(
+                md,
+                " {} | {:.2} |",
+                pct(a.reached_fraction),
+                a.mean_collisions
+            );
         }
         let _ = writeln!(md);
     }
@@ -230,7 +253,10 @@ fn table3(md: &mut String, r: &ModeResult, s: &ModeStats) {
 }
 
 fn table4(md: &mut String, s: &ModeStats) {
-    let _ = writeln!(md, "### Table 4 analogue: rank-sum p-values, hybrid against each\n");
+    let _ = writeln!(
+        md,
+        "### Table 4 analogue: rank-sum p-values, hybrid against each\n"
+    );
     if s.versus_hybrid.is_empty() {
         let _ = writeln!(md, "The hybrid did not run: no tests.\n");
         return;
@@ -244,12 +270,23 @@ fn table4(md: &mut String, s: &ModeStats) {
     };
     let better = |v: &super::summary::Versus, z: f64| {
         let _ = v;
-        if z < 0.0 { "hybrid lower" } else if z > 0.0 { "hybrid higher" } else { "tie" }.to_string()
+        if z < 0.0 {
+            "hybrid lower"
+        } else if z > 0.0 {
+            "hybrid higher"
+        } else {
+            "tie"
+        }
+        .to_string()
     };
     let _ = writeln!(md, "{}", row("length p", &|v| p_fmt(v.length.p)));
     let _ = writeln!(md, "{}", row("length: ranks", &|v| better(v, v.length.z)));
     let _ = writeln!(md, "{}", row("duration p", &|v| p_fmt(v.duration.p)));
-    let _ = writeln!(md, "{}", row("duration: ranks", &|v| better(v, v.duration.z)));
+    let _ = writeln!(
+        md,
+        "{}",
+        row("duration: ranks", &|v| better(v, v.duration.z))
+    );
     let _ = writeln!(md);
     let _ = writeln!(
         md,
@@ -258,7 +295,10 @@ fn table4(md: &mut String, s: &ModeStats) {
 }
 
 fn gap_table(md: &mut String, r: &ModeResult, s: &ModeStats) {
-    let _ = writeln!(md, "### Gap to the exact shortest path (not in the paper)\n");
+    let _ = writeln!(
+        md,
+        "### Gap to the exact shortest path (not in the paper)\n"
+    );
     let exact: Vec<f64> = r
         .records
         .iter()
@@ -270,9 +310,15 @@ fn gap_table(md: &mut String, r: &ModeResult, s: &ModeStats) {
         md,
         "Mean exact shortest length over the trials: {mean_exact:.3} m ({} of {} trials have one).\n",
         exact.len(),
-        r.records.iter().filter(|x| x.contender == s.algorithms[0].contender).count()
+        r.records
+            .iter()
+            .filter(|x| x.contender == s.algorithms[0].contender)
+            .count()
     );
-    let _ = writeln!(md, "| algorithm | mean gap | median gap | min gap | max gap |");
+    let _ = writeln!(
+        md,
+        "| algorithm | mean gap | median gap | min gap | max gap |"
+    );
     let _ = writeln!(md, "|---|---|---|---|---|");
     for a in &s.algorithms {
         let _ = writeln!(

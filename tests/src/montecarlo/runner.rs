@@ -32,7 +32,9 @@ pub struct ModeResult {
 impl ModeResult {
     /// The records of `contender`, in trial order.
     pub fn of(&self, contender: Contender) -> impl Iterator<Item = &TrialRecord> {
-        self.records.iter().filter(move |r| r.contender == contender)
+        self.records
+            .iter()
+            .filter(move |r| r.contender == contender)
     }
 }
 
@@ -76,7 +78,11 @@ pub fn run_study(
     let total = per_mode * cfg.runs.len();
     let item = |i: usize| {
         let (m, rest) = (i / per_mode, i % per_mode);
-        (m, rest / cfg.contenders.len(), cfg.contenders[rest % cfg.contenders.len()])
+        (
+            m,
+            rest / cfg.contenders.len(),
+            cfg.contenders[rest % cfg.contenders.len()],
+        )
     };
     let run_item = |i: usize| -> Result<TrialOutput, RunError> {
         let (m, k, contender) = item(i);

@@ -1,7 +1,7 @@
 //! Static mode: one plan per trial and algorithm, cold start, on the fixed obstacles.
 
-use ipc_types::{Disc, Point2};
 use ipc_types::scenario::Scenario;
+use ipc_types::{Disc, Point2};
 use planner_daemon::optim::Budget;
 use planner_daemon::path::{PathParams, segment_distance};
 use planner_daemon::planner::{PlanError, Planner, PlannerConfig, World};

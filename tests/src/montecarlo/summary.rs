@@ -58,14 +58,17 @@ impl ModeStats {
 }
 
 fn fraction(n: usize, of: usize) -> f64 {
-    if of == 0 { f64::NAN } else { n as f64 / of as f64 }
+    if of == 0 {
+        f64::NAN
+    } else {
+        n as f64 / of as f64
+    }
 }
 
 /// The statistics of `result` for the algorithms in `contenders`.
 pub fn mode_stats(result: &ModeResult, contenders: &[Contender]) -> ModeStats {
-    let column = |c: Contender, f: fn(&TrialRecord) -> f64| -> Vec<f64> {
-        result.of(c).map(f).collect()
-    };
+    let column =
+        |c: Contender, f: fn(&TrialRecord) -> f64| -> Vec<f64> { result.of(c).map(f).collect() };
     let algorithms = contenders
         .iter()
         .map(|&c| {
