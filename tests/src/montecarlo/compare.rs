@@ -202,10 +202,15 @@ pub fn table3_paragraph(r: &ModeResult, s: &ModeStats, trials: usize) -> String 
         let _ = write!(
             t,
             "Beyond the paper: the refined hybrid averages {:.3} m (mean gap {:.2} % to the exact optimum), \
-             {:.2} % below the best paper-variant algorithm ({}, mean gap {:.2} %).",
+             {:.2} % {} than the best paper-variant algorithm ({}, mean gap {:.2} %).",
             rf.length.mean,
             rf.gap.mean * 100.0,
-            improvement(rf.length.mean, b.length.mean),
+            improvement(rf.length.mean, b.length.mean).abs(),
+            if rf.length.mean <= b.length.mean {
+                "shorter"
+            } else {
+                "longer"
+            },
             b.contender,
             b.gap.mean * 100.0
         );

@@ -171,13 +171,13 @@ fn table3(md: &mut String, r: &ModeResult, s: &ModeStats) {
     );
     let _ = write!(
         md,
-        "| algorithm | length mean ± std (m) | length median | duration mean ± std (s) | duration median | feasible | collision-free |"
+        "| algorithm | length mean ± std (m) | length median | duration mean ± std (s) | duration median | feasible | collision-free | min clearance median (m) |"
     );
     if dynamic {
         let _ = write!(md, " reached | collisions / trial |");
     }
     let _ = writeln!(md);
-    let _ = write!(md, "|---|---|---|---|---|---|---|");
+    let _ = write!(md, "|---|---|---|---|---|---|---|---|");
     if dynamic {
         let _ = write!(md, "---|---|");
     }
@@ -185,7 +185,7 @@ fn table3(md: &mut String, r: &ModeResult, s: &ModeStats) {
     for a in &s.algorithms {
         let _ = write!(
             md,
-            "| {} | {:.3} ± {:.3} | {:.3} | {:.3} ± {:.3} | {:.3} | {} | {} |",
+            "| {} | {:.3} ± {:.3} | {:.3} | {:.3} ± {:.3} | {:.3} | {} | {} | {:.4} |",
             a.contender,
             a.length.mean,
             a.length.std,
@@ -194,7 +194,8 @@ fn table3(md: &mut String, r: &ModeResult, s: &ModeStats) {
             a.duration.std,
             a.duration.median,
             pct(a.feasible_fraction),
-            pct(a.collision_free_fraction)
+            pct(a.collision_free_fraction),
+            a.min_clearance.median
         );
         if dynamic {
             let _ = write!(
@@ -207,6 +208,10 @@ fn table3(md: &mut String, r: &ModeResult, s: &ModeStats) {
         let _ = writeln!(md);
     }
     let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "Improvement = (other − hybrid) / other of the means; negative: the hybrid is worse.\n"
+    );
     if let Some(h) = s.get(Contender::HYBRID) {
         for (what, metric) in [
             ("length", mean_length as fn(&AlgorithmStats) -> f64),

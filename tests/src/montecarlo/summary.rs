@@ -28,6 +28,8 @@ pub struct AlgorithmStats {
     pub mean_collisions: f64,
     /// The gaps to the exact optimum.
     pub gap: Summary,
+    /// The minimum clearances (m).
+    pub min_clearance: Summary,
 }
 
 /// The hybrid against one other algorithm.
@@ -85,6 +87,7 @@ pub fn mode_stats(result: &ModeResult, contenders: &[Contender]) -> ModeStats {
                 mean_collisions: rows.iter().map(|r| r.collisions as f64).sum::<f64>()
                     / n.max(1) as f64,
                 gap: Summary::of(&column(c, |r| r.gap.unwrap_or(f64::NAN))),
+                min_clearance: Summary::of(&column(c, |r| r.min_clearance)),
             }
         })
         .collect();
