@@ -2,6 +2,7 @@
 
 pub mod launch;
 pub mod observer;
+pub mod montecarlo;
 pub mod plots;
 pub mod proc;
 pub mod stats;
