@@ -1,8 +1,8 @@
 //! System harness shared by the end-to-end tests and the launch/soak/montecarlo tools.
 
 pub mod launch;
-pub mod observer;
 pub mod montecarlo;
+pub mod observer;
 pub mod plots;
 pub mod proc;
 pub mod stats;
