@@ -90,6 +90,10 @@ pub struct RefinedOptions {
     pub refine_share: f64,
     /// Penalty weight of the smooth surrogate.
     pub polish_rho: f64,
+    /// Also polish the fitted seed of each exact route (one per homotopy class) and keep the
+    /// best. Buys: robustness when the swarm's best sits in a worse class than the optimum
+    /// (seen in the Monte Carlo study: +8.4 % on one start/goal pair without it).
+    pub polish_routes: bool,
     /// Extra margin (m) added to the obstacles while optimising (not when reporting), so that
     /// a spline that is feasible at its samples also clears the obstacles between samples.
     pub safety_margin: f64,
@@ -105,6 +109,7 @@ impl Default for RefinedOptions {
             local_refine: true,
             refine_share: 0.3,
             polish_rho: 1e3,
+            polish_routes: true,
             safety_margin: 0.005,
         }
     }
@@ -271,7 +276,7 @@ impl Planner {
             Ok(None) | Err(_) => None,
         };
 
-        let seeds = self.seeds(world, &problem, &inflated);
+        let (seeds, route_seeds) = self.seeds(world, &problem, &inflated);
         let init = if seeds.is_empty() {
             Init::Uniform
         } else {
@@ -308,33 +313,53 @@ impl Planner {
                 Budget::Time(d) => Some(d),
                 _ => None,
             };
-            let mut keep_going = || deadline.is_none_or(|d| t0.elapsed() < d);
-            if cap > 0 && keep_going() {
-                let smooth = SmoothCost::new(
-                    &report,
-                    self.cfg.refined.polish_rho,
-                    self.cfg.refined.safety_margin,
-                );
-                let mut zp = z.clone();
-                let mut fp = smooth.cost(&zp);
-                evals += polish(
-                    &smooth,
-                    &mut zp,
-                    &mut fp,
-                    cap,
-                    &mut self.scratch,
-                    &mut self.rng,
-                    &mut keep_going,
-                );
-                if better(&report.evaluate(&zp), &report.evaluate(&z)) {
+            let mut starts = vec![z.clone()];
+            if self.cfg.refined.polish_routes {
+                starts.extend(route_seeds);
+            }
+            let smooth = SmoothCost::new(
+                &report,
+                self.cfg.refined.polish_rho,
+                self.cfg.refined.safety_margin,
+            );
+            // Race: every start gets an equal probe from half of the polish budget, then the
+            // best one continues with the rest.
+            let mut best = report.evaluate(&z);
+            let total = starts.len() as u32;
+            let probe_end = deadline.map(|d| {
+                let now = t0.elapsed();
+                now + d.saturating_sub(now) / 2
+            });
+            let mut left = cap;
+            let probe_cap = cap / 2;
+            for (i, mut zp) in starts.into_iter().enumerate() {
+                let parts = total - i as u32;
+                let slice_end = probe_end.map(|end| {
+                    let now = t0.elapsed();
+                    now + end.saturating_sub(now) / parts
+                });
+                let slice = probe_cap.saturating_sub(cap - left) / u64::from(parts);
+                let used = self.polish_slice(&smooth, &mut zp, slice, slice_end, t0);
+                evals += used;
+                left = left.saturating_sub(used);
+                let e = report.evaluate(&zp);
+                if better(&e, &best) {
+                    best = e;
                     z = zp;
                 }
-                convergence.push(ConvergencePoint {
-                    elapsed_ms: t0.elapsed().as_secs_f64() * 1e3,
-                    evals,
-                    best: fz.min(report.cost(&z)),
-                });
             }
+            let mut zp = z.clone();
+            evals += self.polish_slice(&smooth, &mut zp, left, deadline, t0);
+            let polished = report.evaluate(&zp);
+            if !better(&best, &polished) {
+                best = polished;
+                z = zp;
+            }
+            convergence.push(ConvergencePoint {
+                elapsed_ms: t0.elapsed().as_secs_f64() * 1e3,
+                evals,
+                best: fz.min(best.cost),
+            });
         }
 
         if self.cfg.warm_start {
@@ -360,16 +385,43 @@ impl Planner {
         })
     }
 
+    /// Polishes `z` on `smooth` with at most `cap` evaluations, until `end` (since `t0`) if
+    /// given; `z` only moves to a better point of the surrogate. Returns the evaluations used.
+    fn polish_slice(
+        &mut self,
+        smooth: &SmoothCost<'_>,
+        z: &mut Vec<f64>,
+        cap: u64,
+        end: Option<Duration>,
+        t0: Instant,
+    ) -> u64 {
+        let mut keep_going = || end.is_none_or(|end| t0.elapsed() < end);
+        if cap == 0 || !keep_going() {
+            return 0;
+        }
+        let mut fz = smooth.cost(z);
+        polish(
+            smooth,
+            z,
+            &mut fz,
+            cap,
+            &mut self.scratch,
+            &mut self.rng,
+            &mut keep_going,
+        )
+    }
+
     /// The agents given to the optimizer before the uniform ones: previous best first, then
     /// (refined) the fitted exact routes and the straight line, then the rest of the previous
-    /// population.
+    /// population; and (refined) the fit of each route of the first margin, for the polish.
     fn seeds(
         &mut self,
         world: &World<'_>,
         problem: &PathProblem,
         inflated: &[Disc],
-    ) -> Vec<Vec<f64>> {
+    ) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
         let n = self.cfg.agents;
+        let mut route_seeds = Vec::new();
         let previous = if self.cfg.warm_start {
             self.last_population.take().unwrap_or_default()
         } else {
@@ -390,7 +442,7 @@ impl Planner {
                 } else {
                     1
                 };
-                for &margin in &opts.route_margins {
+                for (m, &margin) in opts.route_margins.iter().enumerate() {
                     let grown: Vec<Disc> = inflated.iter().map(|d| d.inflated(margin)).collect();
                     let routes = if k > 1 {
                         self.exact.alternatives(world.start, world.goal, &grown, k)
@@ -401,8 +453,12 @@ impl Planner {
                     };
                     if let Ok(routes) = routes {
                         for route in routes {
+                            let fitted = problem.fit(&route.resample(problem.params().samples));
+                            if m == 0 {
+                                route_seeds.push(fitted.clone());
+                            }
                             if seeds.len() < n {
-                                seeds.push(problem.fit(&route.resample(problem.params().samples)));
+                                seeds.push(fitted);
                             }
                         }
                     }
@@ -413,7 +469,7 @@ impl Planner {
             }
         }
         seeds.extend(rest.take(n.saturating_sub(seeds.len())));
-        seeds
+        (seeds, route_seeds)
     }
 }
 
