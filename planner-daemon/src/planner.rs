@@ -276,6 +276,11 @@ impl Planner {
             Ok(None) | Err(_) => None,
         };
 
+        let previous_best = self
+            .last_population
+            .as_ref()
+            .filter(|_| self.cfg.warm_start)
+            .and_then(|p| p.first().cloned());
         let (seeds, route_seeds) = self.seeds(world, &problem, &inflated);
         let init = if seeds.is_empty() {
             Init::Uniform
@@ -362,6 +367,15 @@ impl Planner {
             });
         }
 
+        // Warm start never does worse: the previous best, judged on this world, stays if the
+        // new plan is not better (the swarm optimises with the safety margin, so without this
+        // the reported cost could rise by a hair between cycles on an unchanged world).
+        if let Some(prev) = previous_best
+            && better(&report.evaluate(&prev), &report.evaluate(&z))
+        {
+            z = prev;
+        }
+
         if self.cfg.warm_start {
             let mut population = outcome.population;
             if let Some(first) = population.first_mut() {
@@ -390,7 +404,7 @@ impl Planner {
     fn polish_slice(
         &mut self,
         smooth: &SmoothCost<'_>,
-        z: &mut Vec<f64>,
+        z: &mut [f64],
         cap: u64,
         end: Option<Duration>,
         t0: Instant,

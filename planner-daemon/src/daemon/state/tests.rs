@@ -205,8 +205,8 @@ fn warm_start_never_does_worse_on_the_same_world() {
 fn unsafe_streaks_are_flagged_once_and_recovery_is_reported() {
     let mut sut = replanner();
     sut.accept_snapshot(&snapshot(0), NOW).unwrap();
-    // The robot sits inside the inflated obstacle at (1, 3): every path is unsafe.
-    sut.accept_state(&state(1, 1.0, 2.05, 0, 0), NOW).unwrap();
+    // The robot sits inside the obstacle at (1, 3) itself: every path is unsafe.
+    sut.accept_state(&state(1, 1.0, 2.5, 0, 0), NOW).unwrap();
     let a = cycle(&mut sut, 0);
     let b = cycle(&mut sut, 1);
     assert_eq!((a.msg.status, a.bad_streak_started), (PATH_UNSAFE, true));
