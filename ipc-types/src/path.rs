@@ -19,7 +19,7 @@
 //! | 80 | `min_clearance_m` | `double` | smallest clearance to the *inflated* obstacles, m (< 0: penetrates) |
 //! | 88 | `planning_ns`, `budget_ns` | `uint64_t` ×2 | time spent planning / the budget, ns |
 //! | 104 | `evals`, `iterations` | `uint64_t` ×2 | objective evaluations / optimizer iterations |
-//! | 120 | `status` | `uint32_t` | [`PATH_OK`] 0, [`PATH_UNSAFE`] 1, [`PATH_NO_PATH`] 2 |
+//! | 120 | `status` | `uint32_t` | [`PATH_OK`] 0, [`PATH_UNSAFE`] 1, [`PATH_NO_PATH`] 2, [`PATH_STALE`] 3 (re-published last path: no fresh obstacles) |
 //! | 124 | `algorithm` | `uint32_t` | `ALGORITHM_*` code, see [`algorithm_name`] |
 //! | 128 | `count` | `uint32_t` | waypoints in use, ≤ 128 (receivers clamp) |
 //! | 132 | `_pad` | `uint32_t` | 0 |
