@@ -367,13 +367,16 @@ impl Planner {
             });
         }
 
-        // Warm start never does worse: the previous best, judged on this world, stays if the
-        // new plan is not better (the swarm optimises with the safety margin, so without this
-        // the reported cost could rise by a hair between cycles on an unchanged world).
-        if let Some(prev) = previous_best
-            && better(&report.evaluate(&prev), &report.evaluate(&z))
-        {
-            z = prev;
+        // Warm start never does worse: the previous best, judged on this world, stays if it
+        // is cheaper and no less safe (the swarm optimises with the safety margin, so without
+        // this the reported cost could rise by a hair between cycles on an unchanged world).
+        // Cheaper, not merely collision-free: in a moving world an old detour that is clear
+        // but long must not win over a shorter new path (measured: it stalls robots).
+        if let Some(prev) = previous_best {
+            let (old, new) = (report.evaluate(&prev), report.evaluate(&z));
+            if old.cost < new.cost && (old.collision_free || !new.collision_free) {
+                z = prev;
+            }
         }
 
         if self.cfg.warm_start {
