@@ -406,6 +406,7 @@ pub fn status_name(status: u32) -> &'static str {
         PATH_OK => "OK",
         PATH_UNSAFE => "UNSAFE",
         PATH_NO_PATH => "NO_PATH",
+        ipc_types::PATH_STALE => "STALE",
         _ => "?",
     }
 }

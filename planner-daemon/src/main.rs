@@ -14,7 +14,10 @@ use planner_daemon::daemon::{self, Args};
 use tracing_subscriber::EnvFilter;
 
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let args = match Args::try_parse() {
+        Ok(args) => args,
+        Err(e) => return flag_error(&e),
+    };
     tracing_subscriber::fmt()
         .with_env_filter(
             EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info")),
@@ -30,4 +33,20 @@ fn main() -> ExitCode {
             ExitCode::from(if bad_flag { 2 } else { 1 })
         }
     }
+}
+
+/// A clap error as one line on stderr (`planner-daemon: error: ...`, naming the flag and why), exit
+/// code 2; `--help` and `--version` print as usual and exit 0.
+fn flag_error(e: &clap::Error) -> ExitCode {
+    if !e.use_stderr() {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let text = e.to_string();
+    let first = text.lines().next().unwrap_or("bad arguments");
+    eprintln!(
+        "planner-daemon: error: {}",
+        first.trim_start_matches("error: ")
+    );
+    ExitCode::from(2)
 }

@@ -13,7 +13,10 @@ use robot_sim::config::{Args, FlagError};
 use tracing_subscriber::EnvFilter;
 
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let args = match Args::try_parse() {
+        Ok(args) => args,
+        Err(e) => return flag_error(&e),
+    };
     tracing_subscriber::fmt()
         .with_env_filter(EnvFilter::try_from_default_env().unwrap_or_else(|_| "info".into()))
         .with_writer(std::io::stderr)
@@ -44,4 +47,17 @@ fn one_line(e: &anyhow::Error) -> String {
         }
     }
     line
+}
+
+/// A clap error as one line on stderr (`robot-sim: error: ...`, naming the flag and why), exit
+/// code 2; `--help` and `--version` print as usual and exit 0.
+fn flag_error(e: &clap::Error) -> ExitCode {
+    if !e.use_stderr() {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let text = e.to_string();
+    let first = text.lines().next().unwrap_or("bad arguments");
+    eprintln!("robot-sim: error: {}", first.trim_start_matches("error: "));
+    ExitCode::from(2)
 }

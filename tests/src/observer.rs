@@ -51,6 +51,29 @@ impl PathSeen {
     }
 }
 
+/// A robot state whose status word differs from the previous state's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StatusChange {
+    /// The state's seq.
+    pub seq: u64,
+    /// The state's stamp (CLOCK_MONOTONIC ns).
+    pub stamp_ns: u64,
+    /// The new status word (`ROBOT_*` bits).
+    pub status: u32,
+}
+
+impl StatusChange {
+    /// True when a `ROBOT_STOPPED_*` bit is set.
+    pub fn stopped(&self) -> bool {
+        self.status & STOPPED_BITS != 0
+    }
+
+    /// True when following the path (neither stopped nor reached).
+    pub fn following(&self) -> bool {
+        self.status & (STOPPED_BITS | ROBOT_REACHED) == 0
+    }
+}
+
 /// Everything observed so far.
 #[derive(Debug)]
 pub struct Record {
@@ -68,6 +91,8 @@ pub struct Record {
     pub reached_stamp_ns: Option<u64>,
     /// Times the robot went from moving to a stopped state (stale, unsafe or no path).
     pub stop_events: u64,
+    /// The first state and every state whose status differs from its predecessor's.
+    pub status_changes: Vec<StatusChange>,
     /// Publish → receive (ns) of obstacle snapshots.
     pub hop_obstacles: Histogram<u64>,
     /// Publish → receive (ns) of paths.
@@ -92,6 +117,7 @@ impl Record {
             last_state: None,
             reached_stamp_ns: None,
             stop_events: 0,
+            status_changes: Vec::new(),
             hop_obstacles: hist(),
             hop_path: hist(),
             hop_state: hist(),
@@ -159,6 +185,13 @@ impl Record {
             self.first_state = Some(*m);
         }
         let was = self.last_state;
+        if was.is_none_or(|prev| prev.status != m.status) {
+            self.status_changes.push(StatusChange {
+                seq: m.header.seq,
+                stamp_ns: m.header.stamp_ns,
+                status: m.status,
+            });
+        }
         if let Some(prev) = was {
             if prev.goal_seq != m.goal_seq {
                 self.reached_stamp_ns = None;

@@ -54,7 +54,7 @@ struct Args {
     #[arg(long, default_value_t = 0.0)]
     clearance: f64,
     /// Wall-time budget (ms); the default when no budget is given is 100 ms.
-    #[arg(long, group = "budget")]
+    #[arg(long, group = "budget", allow_hyphen_values = true)]
     budget_ms: Option<f64>,
     /// Evaluation budget.
     #[arg(long, group = "budget")]
@@ -79,7 +79,10 @@ fn parse_decision(s: &str) -> Result<Decision, String> {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let args = match Args::try_parse() {
+        Ok(args) => args,
+        Err(e) => return flag_error(&e),
+    };
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -270,4 +273,17 @@ fn print(as_json: bool, out: &Value) -> Result<(), String> {
         None => println!("no collision-free path exists among the obstacles"),
     }
     Ok(())
+}
+
+/// A clap error as one line on stderr (`plan: error: ...`, naming the flag and why), exit
+/// code 2; `--help` and `--version` print as usual and exit 0.
+fn flag_error(e: &clap::Error) -> ExitCode {
+    if !e.use_stderr() {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let text = e.to_string();
+    let first = text.lines().next().unwrap_or("bad arguments");
+    eprintln!("plan: error: {}", first.trim_start_matches("error: "));
+    ExitCode::from(2)
 }

@@ -25,13 +25,13 @@ struct Args {
     #[arg(long)]
     scenario: Option<PathBuf>,
     /// Planner time budget per replan (ms, > 0).
-    #[arg(long, default_value_t = 50.0, value_parser = positive)]
+    #[arg(long, default_value_t = 50.0, value_parser = positive, allow_hyphen_values = true)]
     budget_ms: f64,
     /// Seed of the obstacle motion and of the planner.
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Give up after this many seconds (> 0).
-    #[arg(long, default_value_t = 120.0, value_parser = positive)]
+    #[arg(long, default_value_t = 120.0, value_parser = positive, allow_hyphen_values = true)]
     timeout_s: f64,
     /// Service namespace (default: the scenario's name).
     #[arg(long)]
@@ -55,7 +55,10 @@ fn positive(s: &str) -> Result<f64, String> {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let args = match Args::try_parse() {
+        Ok(args) => args,
+        Err(e) => return flag_error(&e),
+    };
     let scenario_path = args.scenario.clone().unwrap_or_else(default_scenario);
     let scenario = match Scenario::load(&scenario_path) {
         Ok(s) => s,
@@ -92,4 +95,17 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// A clap error as one line on stderr (`launch: error: ...`, naming the flag and why), exit
+/// code 2; `--help` and `--version` print as usual and exit 0.
+fn flag_error(e: &clap::Error) -> ExitCode {
+    if !e.use_stderr() {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let text = e.to_string();
+    let first = text.lines().next().unwrap_or("bad arguments");
+    eprintln!("launch: error: {}", first.trim_start_matches("error: "));
+    ExitCode::from(2)
 }
