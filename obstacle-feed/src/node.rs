@@ -58,15 +58,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         last_progress: Instant::now(),
     };
     feed.publish(&mut topic);
-    let result = waitset
-        .wait_and_process(|id| {
-            if id.has_event_from(&tick) {
-                feed.field.step();
-                feed.publish(&mut topic);
-            }
-            CallbackProgression::Continue
-        })
-        .context("wait in the WaitSet")?;
+    // epoll_wait also fails with EINTR when the process is stopped and continued
+    // (SIGSTOP/SIGTSTP, then SIGCONT), which iceoryx2 reports as `Interrupt`: wait again. A
+    // real SIGINT/SIGTERM is still pending then, and the next call returns TerminationRequest.
+    let result = loop {
+        let result = waitset
+            .wait_and_process(|id| {
+                if id.has_event_from(&tick) {
+                    feed.field.step();
+                    feed.publish(&mut topic);
+                }
+                CallbackProgression::Continue
+            })
+            .context("wait in the WaitSet")?;
+        if result != WaitSetRunResult::Interrupt {
+            break result;
+        }
+    };
     match result {
         WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt => {
             info!(published = feed.published, "stopping on signal");

@@ -119,10 +119,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             })
             .context("WaitSet failed")?;
         match result {
-            WaitSetRunResult::Interrupt | WaitSetRunResult::TerminationRequest => {
-                info!(reason = ?result, "stopping");
+            WaitSetRunResult::TerminationRequest => {
+                info!("stopping on signal");
                 return Ok(());
             }
+            // epoll_wait also fails with EINTR when the process is stopped and continued
+            // (SIGSTOP/SIGTSTP, then SIGCONT), which iceoryx2 reports as `Interrupt`: wait
+            // again. A real SIGINT/SIGTERM is still pending, and the next wait reports it.
+            WaitSetRunResult::Interrupt => debug!("WaitSet interrupted: waiting again"),
             _ => {}
         }
     }

@@ -66,17 +66,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     info!("stopped: {}", StopReason::WaitingForPath.describe());
     let mut driver = Driver::new(sim, cfg.dt.as_secs_f64());
     driver.tick(&ports);
-    let result = waitset
-        .wait_and_process(|id| {
-            if id.has_event_from(&path_wake) {
-                driver.take_path(&ports, now_ns());
-            }
-            if id.has_event_from(&tick) {
-                driver.tick(&ports);
-            }
-            CallbackProgression::Continue
-        })
-        .context("wait in the WaitSet")?;
+    // epoll_wait also fails with EINTR when the process is stopped and continued
+    // (SIGSTOP/SIGTSTP, then SIGCONT), which iceoryx2 reports as `Interrupt`: wait again. A
+    // real SIGINT/SIGTERM is still pending then, and the next call returns TerminationRequest.
+    let result = loop {
+        let result = waitset
+            .wait_and_process(|id| {
+                if id.has_event_from(&path_wake) {
+                    driver.take_path(&ports, now_ns());
+                }
+                if id.has_event_from(&tick) {
+                    driver.tick(&ports);
+                }
+                CallbackProgression::Continue
+            })
+            .context("wait in the WaitSet")?;
+        if result != WaitSetRunResult::Interrupt {
+            break result;
+        }
+    };
     match result {
         WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt => {
             info!(published = driver.published, "stopping on signal");

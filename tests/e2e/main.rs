@@ -3,5 +3,6 @@
 
 mod support;
 
+mod faults;
 mod launch;
 mod trip;

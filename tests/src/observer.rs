@@ -91,7 +91,8 @@ pub struct Record {
     pub reached_stamp_ns: Option<u64>,
     /// Times the robot went from moving to a stopped state (stale, unsafe or no path).
     pub stop_events: u64,
-    /// The first state and every state whose status differs from its predecessor's.
+    /// The first state, every state whose status differs from its predecessor's, and the
+    /// first state of a restarted simulator (its seq went back).
     pub status_changes: Vec<StatusChange>,
     /// Publish → receive (ns) of obstacle snapshots.
     pub hop_obstacles: Histogram<u64>,
@@ -129,6 +130,18 @@ impl Record {
     /// True once the robot reported REACHED for its current goal.
     pub fn reached(&self) -> bool {
         self.last_state.is_some_and(|s| s.has(ROBOT_REACHED))
+    }
+
+    /// The first status change stamped at or after `t_ns` for which `pred` holds.
+    pub fn change_after(
+        &self,
+        t_ns: u64,
+        pred: impl Fn(&StatusChange) -> bool,
+    ) -> Option<StatusChange> {
+        self.status_changes
+            .iter()
+            .find(|c| c.stamp_ns >= t_ns && pred(c))
+            .copied()
     }
 
     /// Distance from the robot (ground truth) to its goal (m).
@@ -185,7 +198,7 @@ impl Record {
             self.first_state = Some(*m);
         }
         let was = self.last_state;
-        if was.is_none_or(|prev| prev.status != m.status) {
+        if was.is_none_or(|prev| prev.status != m.status || m.header.seq < prev.header.seq) {
             self.status_changes.push(StatusChange {
                 seq: m.header.seq,
                 stamp_ns: m.header.stamp_ns,
@@ -287,23 +300,35 @@ pub fn observe(
     let _g3 = waitset.attach_notification(states.listener())?;
     let tick = waitset.attach_interval(cfg.tick)?;
     let mut record = Record::new();
-    let result = waitset
-        .wait_and_process(|id| {
-            let now = now_ns();
-            obstacles.drain(|m| record.on_snapshot(m, now));
-            paths.drain(|m| record.on_path(m, now));
-            states.drain(|m| record.on_state(m, now));
-            if id.has_event_from(&tick) {
-                control.refresh();
-                if on_tick(&mut record, &mut control).is_break() {
-                    return CallbackProgression::Stop;
+    // epoll_wait also fails with EINTR when the process is stopped and continued (Ctrl-Z,
+    // then `fg`), which iceoryx2 reports as `Interrupt`: wait again. A real SIGINT/SIGTERM is
+    // still pending then, and the next call returns TerminationRequest at once, before any
+    // callback: that is reported as the interrupt it was.
+    let mut interrupted = false;
+    let result = loop {
+        let result = waitset
+            .wait_and_process(|id| {
+                interrupted = false;
+                let now = now_ns();
+                obstacles.drain(|m| record.on_snapshot(m, now));
+                paths.drain(|m| record.on_path(m, now));
+                states.drain(|m| record.on_state(m, now));
+                if id.has_event_from(&tick) {
+                    control.refresh();
+                    if on_tick(&mut record, &mut control).is_break() {
+                        return CallbackProgression::Stop;
+                    }
                 }
-            }
-            CallbackProgression::Continue
-        })
-        .context("wait for messages")?;
+                CallbackProgression::Continue
+            })
+            .context("wait for messages")?;
+        match result {
+            WaitSetRunResult::Interrupt => interrupted = true,
+            other => break other,
+        }
+    };
     let ended = match result {
-        WaitSetRunResult::Interrupt => Ended::Interrupted,
+        WaitSetRunResult::TerminationRequest if interrupted => Ended::Interrupted,
         WaitSetRunResult::TerminationRequest => Ended::Terminated,
         _ => Ended::Done,
     };

@@ -151,6 +151,28 @@ impl Proc {
         }
     }
 
+    /// Waits until at least `n` lines satisfy `pred`, at most `timeout`; returns how many do.
+    pub fn wait_for_lines(
+        &self,
+        pred: impl Fn(&str) -> bool,
+        n: usize,
+        timeout: Duration,
+    ) -> usize {
+        let deadline = Instant::now() + timeout;
+        let mut guard = self.lines.lines.lock().unwrap_or_else(|e| e.into_inner());
+        loop {
+            let count = guard.iter().filter(|l| pred(l)).count();
+            let now = Instant::now();
+            if count >= n || now >= deadline {
+                return count;
+            }
+            guard = match self.lines.changed.wait_timeout(guard, deadline - now) {
+                Ok((g, _)) => g,
+                Err(e) => e.into_inner().0,
+            };
+        }
+    }
+
     /// The exit status if the child has exited (reaping it).
     pub fn try_status(&mut self) -> Option<ExitStatus> {
         if self.status.is_none() {
@@ -238,4 +260,23 @@ pub fn unique_name(tag: &str) -> String {
         std::process::id(),
         N.fetch_add(1, Ordering::Relaxed)
     )
+}
+
+/// CPU time (user + system, seconds) process `pid` has used so far, from `/proc/<pid>/stat`;
+/// `None` when the process is gone or the file cannot be parsed.
+pub fn cpu_seconds(pid: u32) -> Option<f64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // Fields after the parenthesised command name: state is field 3, utime 14, stime 15.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) / clock_ticks_per_second())
+}
+
+fn clock_ticks_per_second() -> f64 {
+    #[allow(unsafe_code)]
+    // SAFETY: sysconf(3) only reads a configuration value.
+    let ticks = unsafe { libc::sysconf(libc::_SC_CLK_TCK) };
+    if ticks > 0 { ticks as f64 } else { 100.0 }
 }
