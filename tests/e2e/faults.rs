@@ -291,10 +291,13 @@ fn paused_feed_marks_the_path_stale_stops_the_robot_and_both_recover() {
                     return fail("a PATH_OK path was published while the feed was paused");
                 }
                 figures.push((
-                    "stale path published",
+                    "SIGSTOP → PATH_STALE published",
                     secs(stop_ns, stale.msg.header.stamp_ns),
                 ));
-                figures.push(("robot stopped", secs(stop_ns, stop.stamp_ns)));
+                figures.push((
+                    "SIGSTOP → robot stopped (STALE)",
+                    secs(stop_ns, stop.stamp_ns),
+                ));
                 let cont_ns = now_ns();
                 system.procs[FEED].signal(libc::SIGCONT);
                 step = PauseStep::Resumed { stop_ns, cont_ns };
@@ -308,14 +311,17 @@ fn paused_feed_marks_the_path_stale_stops_the_robot_and_both_recover() {
                 let following = rec.change_after(cont_ns, StatusChange::following);
                 if let (Some(path), Some(following)) = (path, following) {
                     figures.push((
-                        "fresh PATH_OK after SIGCONT",
+                        "SIGCONT → fresh PATH_OK",
                         secs(cont_ns, path.msg.header.stamp_ns),
                     ));
                     figures.push((
-                        "robot following after SIGCONT",
+                        "SIGCONT → robot following",
                         secs(cont_ns, following.stamp_ns),
                     ));
-                    figures.push(("robot stopped in total", secs(stop_ns, following.stamp_ns)));
+                    figures.push((
+                        "SIGSTOP → robot following again",
+                        secs(stop_ns, following.stamp_ns),
+                    ));
                     step = PauseStep::Arrive;
                 } else if secs(cont_ns, now_ns()) > 10.0 {
                     return fail("no recovery 10 s after SIGCONT");
@@ -330,7 +336,7 @@ fn paused_feed_marks_the_path_stale_stops_the_robot_and_both_recover() {
         ControlFlow::Continue(())
     });
     for (what, s) in &figures {
-        println!("FIGURE SIGSTOP feed for {pause:?}: {what} {s:.3} s after the signal");
+        println!("FIGURE feed paused for {pause:?}: {what} {s:.3} s");
     }
     assert_eq!(run.reason, "reached", "figures so far: {figures:?}");
     let stopped = figures[1].1;
