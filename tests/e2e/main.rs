@@ -3,6 +3,8 @@
 
 mod support;
 
+mod bad_messages;
 mod faults;
 mod launch;
 mod trip;
+mod walled;
