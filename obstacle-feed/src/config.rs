@@ -48,10 +48,10 @@ pub struct Args {
     pub seed: u64,
     /// Period override (ms, 1 to 3600000): the dynamics' `period_s`, or the heartbeat of a
     /// static scenario (default 200 ms).
-    #[arg(long, value_parser = parse_period_ms)]
+    #[arg(long, value_parser = parse_period_ms, allow_hyphen_values = true)]
     pub period_ms: Option<f64>,
     /// Largest obstacle step per period override (m, >= 0); dynamic scenarios only.
-    #[arg(long, value_parser = parse_non_negative)]
+    #[arg(long, value_parser = parse_non_negative, allow_hyphen_values = true)]
     pub max_step: Option<f64>,
     /// Extra obstacles placed at random (reproducible from --seed), radius 0.3..1.0 m,
     /// clear of start, goal and each other; the total is capped at 64.

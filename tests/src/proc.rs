@@ -28,11 +28,12 @@ pub fn profile_dir() -> PathBuf {
 static BUILD: Once = Once::new();
 
 /// Path of the workspace binary `name` in the running profile, building the three daemons
-/// once with cargo when one is missing.
+/// (and `plan`) once with cargo when one is missing.
 pub fn bin(name: &str) -> PathBuf {
     let dir = profile_dir();
     BUILD.call_once(|| {
-        if DAEMONS.iter().any(|(b, _)| !dir.join(b).exists()) {
+        let bins = DAEMONS.iter().map(|(b, _)| *b).chain(["plan"]);
+        if bins.into_iter().any(|b| !dir.join(b).exists()) {
             build_daemons(&dir);
         }
     });

@@ -51,7 +51,7 @@ struct Args {
     #[arg(long, default_value_t = 3)]
     handles: usize,
     /// Obstacle inflation (m): robot radius plus margin; 0 = point robot as in the paper.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     clearance: f64,
     /// Wall-time budget (ms); the default when no budget is given is 100 ms.
     #[arg(long, group = "budget", allow_hyphen_values = true)]
@@ -103,6 +103,9 @@ fn run(args: &Args) -> Result<(), String> {
     let budget = budget(args)?;
     if args.handles == 0 {
         return Err("--handles must be at least 1".into());
+    }
+    if args.agents < 4 {
+        return Err(format!("--agents must be at least 4, got {}", args.agents));
     }
     if !(args.clearance.is_finite() && args.clearance >= 0.0) {
         return Err(format!("--clearance must be >= 0, got {}", args.clearance));

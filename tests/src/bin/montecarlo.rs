@@ -41,13 +41,13 @@ struct Args {
     )]
     algorithms: Vec<Contender>,
     /// Wall-time budget per plan and per replan (ms); NOT reproducible. 10000 = the paper.
-    #[arg(long, group = "budget")]
+    #[arg(long, group = "budget", allow_hyphen_values = true)]
     budget_ms: Option<f64>,
     /// Evaluation budget per plan and per replan (default: 100000 static, 10000 dynamic).
     #[arg(long, group = "budget")]
     max_evals: Option<u64>,
     /// Wall-time budget per dynamic replan (ms), overriding --budget-ms / --max-evals there.
-    #[arg(long, group = "replan")]
+    #[arg(long, group = "replan", allow_hyphen_values = true)]
     replan_budget_ms: Option<f64>,
     /// Evaluation budget per dynamic replan, overriding --budget-ms / --max-evals there.
     #[arg(long, group = "replan")]
@@ -65,22 +65,22 @@ struct Args {
     #[arg(long)]
     out: PathBuf,
     /// Obstacle inflation of static plans (m); 0 = the paper's point robot.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     static_clearance: f64,
     /// Dynamic: radius of the robot disc judged for collisions (m).
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
     robot_radius: f64,
     /// Dynamic: obstacle inflation used by the planner (m).
-    #[arg(long, default_value_t = 0.3)]
+    #[arg(long, default_value_t = 0.3, allow_hyphen_values = true)]
     clearance: f64,
     /// Dynamic: simulated time limit per trial (s).
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, allow_hyphen_values = true)]
     time_limit_s: f64,
     /// Dynamic: simulation step (s).
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
     dt: f64,
     /// Dynamic: replanning period (s); default the scenario's dynamics.period_s.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     replan_period_s: Option<f64>,
     /// Dynamic: start every replan from a fresh uniform population (no warm start).
     #[arg(long)]

@@ -1,0 +1,285 @@
+//! Bad scenario files and out-of-range flags, given to the real binaries: each exits with
+//! its documented code (the daemons 1 for a bad scenario file — a start-up failure —, the
+//! tools `plan`, `launch` and `montecarlo` 2; every binary 2 for a bad flag) and prints ONE
+//! line on stderr naming the file, key and value, or the flag and why. Nothing panics.
+
+use std::io::Read;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use harness::proc::{bin, unique_name};
+
+use crate::support::{TempDir, exclusive, scenario};
+
+/// A valid static scenario the bad files are made from.
+const BASE: &str = "\
+name = \"bad\"
+bounds = [-10.0, 10.0]
+start = [0.0, 2.0]
+goal = [6.0, 6.0]
+start_heading = 0.0
+start_jitter = 1.0
+goal_jitter = 1.0
+
+[[obstacles]]
+x = 2.5
+y = 0.0
+r = 1.0
+";
+
+/// One bad file: its name, text, and the key and value its error must name.
+struct BadFile {
+    name: &'static str,
+    text: String,
+    key: &'static str,
+    value: &'static str,
+}
+
+fn replaced(from: &str, to: &str) -> String {
+    assert!(BASE.contains(from), "{from}");
+    BASE.replacen(from, to, 1)
+}
+
+fn bad_files() -> Vec<BadFile> {
+    let many: String = (0..64)
+        .map(|i| {
+            format!(
+                "[[obstacles]]\nx = {:?}\ny = -9.0\nr = 0.1\n",
+                -9.5 + 0.29 * f64::from(i)
+            )
+        })
+        .collect();
+    let case = |name, text, key, value| BadFile {
+        name,
+        text,
+        key,
+        value,
+    };
+    vec![
+        case(
+            "missing_key",
+            replaced("goal_jitter = 1.0\n", ""),
+            "goal_jitter",
+            "(missing)",
+        ),
+        case(
+            "unknown_key",
+            replaced(
+                "goal_jitter = 1.0\n",
+                "goal_jitter = 1.0\ncolour = \"red\"\n",
+            ),
+            "colour",
+            "\"red\"",
+        ),
+        case(
+            "wrong_type",
+            replaced("start_heading = 0.0", "start_heading = \"east\""),
+            "start_heading",
+            "\"east\"",
+        ),
+        case(
+            "nan",
+            replaced("x = 2.5", "x = nan"),
+            "obstacles[0].x",
+            "NaN",
+        ),
+        case(
+            "infinite",
+            replaced("goal_jitter = 1.0", "goal_jitter = inf"),
+            "goal_jitter",
+            "inf",
+        ),
+        case(
+            "zero_radius",
+            replaced("\nr = 1.0", "\nr = 0.0"),
+            "obstacles[0].r",
+            "0",
+        ),
+        case(
+            "negative_radius",
+            replaced("\nr = 1.0", "\nr = -1.0"),
+            "obstacles[0].r",
+            "-1",
+        ),
+        case(
+            "inverted_bounds",
+            replaced("bounds = [-10.0, 10.0]", "bounds = [10.0, -10.0]"),
+            "bounds",
+            "[10, -10]",
+        ),
+        case(
+            "start_inside_obstacle",
+            replaced("start = [0.0, 2.0]", "start = [2.5, 0.2]"),
+            "start",
+            "[2.5, 0.2]",
+        ),
+        case(
+            "goal_outside_bounds",
+            replaced("goal = [6.0, 6.0]", "goal = [16.0, 6.0]"),
+            "goal",
+            "[16, 6]",
+        ),
+        case(
+            "too_many_obstacles",
+            format!("{BASE}{many}"),
+            "obstacles",
+            "65 entries",
+        ),
+        case(
+            "zero_period",
+            format!("{BASE}[dynamics]\nperiod_s = 0.0\nradius = 2.0\nmax_step = 0.1\n"),
+            "dynamics.period_s",
+            "0",
+        ),
+    ]
+}
+
+/// How a binary exited and what it printed on stderr.
+struct Ran {
+    code: Option<i32>,
+    stderr: String,
+}
+
+/// Runs `name args`, killing it after 20 s (a bad input must fail fast, not hang).
+fn run(name: &str, args: &[&str]) -> Ran {
+    let mut child = Command::new(bin(name))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("spawn {name}: {e}"));
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("wait") {
+            break s;
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{name} {args:?} still running after 20 s");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let mut stderr = String::new();
+    if let Some(mut err) = child.stderr.take() {
+        let _ = err.read_to_string(&mut stderr);
+    }
+    Ran {
+        code: status.code(),
+        stderr,
+    }
+}
+
+/// Checks the one-line, no-panic contract; returns the line.
+fn one_line(what: &str, ran: &Ran, code: i32) -> String {
+    assert!(!ran.stderr.contains("panicked"), "{what}: {}", ran.stderr);
+    assert_eq!(
+        ran.code,
+        Some(code),
+        "{what}: exit code; stderr: {}",
+        ran.stderr
+    );
+    let lines: Vec<&str> = ran.stderr.trim().lines().collect();
+    assert_eq!(lines.len(), 1, "{what}: not one line: {:?}", ran.stderr);
+    lines[0].to_owned()
+}
+
+#[test]
+fn bad_scenario_files_are_rejected_naming_file_key_and_value() {
+    let dir = TempDir::new("e2e_badfiles");
+    let out = dir.0.join("montecarlo-out");
+    let out = out.to_str().expect("utf-8 path");
+    let ns = unique_name("e2e_badfiles");
+    let _machine = exclusive();
+    let mut checked = 0;
+    for f in bad_files() {
+        let path = dir.write(&format!("{}.toml", f.name), &f.text);
+        let file = path.to_str().expect("utf-8 path");
+        let runs: [(&str, Vec<&str>, i32); 6] = [
+            ("planner-daemon", vec!["--namespace", &ns], 1),
+            ("robot-sim", vec!["--namespace", &ns], 1),
+            ("obstacle-feed", vec!["--namespace", &ns], 1),
+            ("plan", vec![], 2),
+            ("launch", vec!["--namespace", &ns, "--timeout-s", "5"], 2),
+            ("montecarlo", vec!["--out", out, "--trials", "1"], 2),
+        ];
+        for (name, extra, code) in runs {
+            let mut args = vec!["--scenario", file];
+            args.extend(extra);
+            let what = format!("{name} on {}", f.name);
+            let line = one_line(&what, &run(name, &args), code);
+            for needle in [file, &format!("`{}`", f.key), f.value] {
+                assert!(line.contains(needle), "{what}: {needle:?} not in {line:?}");
+            }
+            checked += 1;
+        }
+    }
+    assert!(
+        !Path::new(out).exists(),
+        "montecarlo wrote output for a bad scenario"
+    );
+    println!("FIGURE bad scenario files: {checked} runs (12 files x 6 binaries), each one line");
+}
+
+#[test]
+fn out_of_range_flags_exit_2_with_one_line_naming_the_flag() {
+    let file = scenario("paper-static.toml");
+    let file = file.to_str().expect("utf-8 path");
+    let dir = TempDir::new("e2e_badflags");
+    let out = dir.0.join("out");
+    let out = out.to_str().expect("utf-8 path");
+    let cases: &[(&str, &[&str])] = &[
+        ("planner-daemon", &["--agents", "0"]),
+        ("planner-daemon", &["--budget-ms", "0"]),
+        ("planner-daemon", &["--budget-ms", "-5"]),
+        ("planner-daemon", &["--algorithm", "pso"]),
+        ("planner-daemon", &["--handles", "0"]),
+        ("planner-daemon", &["--stale-periods", "0"]),
+        ("planner-daemon", &["--start", "2.5,0.2"]),
+        ("robot-sim", &["--dt-ms", "0"]),
+        ("robot-sim", &["--robot-radius", "-1"]),
+        ("robot-sim", &["--stale-periods", "0"]),
+        ("robot-sim", &["--goal", "1,2,3"]),
+        ("robot-sim", &["--start", "2.5,0.2"]),
+        ("obstacle-feed", &["--period-ms", "0"]),
+        ("obstacle-feed", &["--max-step", "-1"]),
+        ("obstacle-feed", &["--obstacles", "100"]),
+        ("obstacle-feed", &["--start", "2.5,0.2"]),
+        ("plan", &["--agents", "0"]),
+        ("plan", &["--budget-ms", "0"]),
+        ("plan", &["--budget-ms", "-5"]),
+        ("plan", &["--max-evals", "0"]),
+        ("plan", &["--algorithm", "pso"]),
+        ("plan", &["--clearance", "-1"]),
+        ("launch", &["--budget-ms", "0"]),
+        ("launch", &["--budget-ms", "-5"]),
+        ("launch", &["--timeout-s", "0"]),
+        ("montecarlo", &["--robot-radius", "-1"]),
+        ("montecarlo", &["--dt", "0"]),
+    ];
+    let _machine = exclusive();
+    for (name, flag) in cases {
+        let mut args = vec!["--scenario", file];
+        args.extend_from_slice(flag);
+        if *name == "montecarlo" {
+            args.extend(["--out", out]);
+        }
+        let what = format!("{name} {flag:?}");
+        let line = one_line(&what, &run(name, &args), 2);
+        assert!(
+            line.contains(flag[0]),
+            "{what}: the flag is not named: {line:?}"
+        );
+        assert!(line.starts_with(&format!("{name}: ")), "{what}: {line:?}");
+        assert!(
+            line.len() > name.len() + flag[0].len() + 12,
+            "{what}: no reason: {line:?}"
+        );
+    }
+    println!(
+        "FIGURE bad flags: {} cases, each exit 2 and one line",
+        cases.len()
+    );
+}
