@@ -179,22 +179,26 @@ impl PathProblem {
     }
 
     /// Everything about `z`, computed the plain way from [`Self::samples_into`]. Invalid `z`
-    /// (wrong length, NaN, inf) gives infinite cost, length and duration, and is neither
-    /// feasible nor collision-free.
+    /// (wrong length, NaN, inf, or so huge that the curve overflows to non-finite samples)
+    /// gives infinite cost, length and duration, and is neither feasible nor collision-free.
     pub fn evaluate(&self, z: &[f64]) -> PathEval {
+        const INVALID: PathEval = PathEval {
+            cost: f64::INFINITY,
+            length: f64::INFINITY,
+            violation: f64::INFINITY,
+            duration: f64::INFINITY,
+            min_clearance: f64::NEG_INFINITY,
+            feasible: false,
+            collision_free: false,
+        };
         if !self.is_valid(z) {
-            return PathEval {
-                cost: f64::INFINITY,
-                length: f64::INFINITY,
-                violation: f64::INFINITY,
-                duration: f64::INFINITY,
-                min_clearance: f64::NEG_INFINITY,
-                feasible: false,
-                collision_free: false,
-            };
+            return INVALID;
         }
         let mut samples = Vec::with_capacity(self.params.samples);
         self.samples_into(z, &mut samples);
+        if !samples.iter().all(|p| p.x.is_finite() && p.y.is_finite()) {
+            return INVALID;
+        }
         let length = polyline_length(&samples);
         let violation = if self.inflated.is_empty() {
             0.0

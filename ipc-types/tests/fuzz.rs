@@ -1,0 +1,432 @@
+//! Property tests over random input: random bytes and TOML-shaped noise as scenario text
+//! (`Scenario::parse` never panics, what it accepts obeys every rule, what it rejects is one
+//! line naming the file), random messages with arbitrary field values (NaN, ±inf, huge counts)
+//! into every `validate` (never panics, accepts nothing a receiver would read as NaN or out
+//! of range), and random header streams into `SeqTracker`.
+//!
+//! Complements `src/scenario/tests.rs` (random strings, mutations of one valid file) and the
+//! per-message unit tests (one hand-made case per rule).
+
+use ipc_types::obstacles::OBSTACLES_KNOWN_FLAGS;
+use ipc_types::robot_state::ROBOT_KNOWN_STATUS;
+use ipc_types::{
+    FUTURE_TOLERANCE_NS, Goal, Header, MAX_OBSTACLES, MAX_WAYPOINTS, Message, NO_SEQ,
+    ObstacleSnapshot, ObstacleWire, PATH_OK, PATH_STALE, PlannedPath, Point2, PoseWire, RobotState,
+    Scenario, SeqTracker, algorithm_name,
+};
+use proptest::prelude::*;
+
+const FILE: &str = "fuzz.toml";
+/// The receiver's clock in these tests.
+const NOW: u64 = 1_000_000_000_000;
+
+/// The numbers a receiver must not trip on.
+fn hostile() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(f64::NAN),
+        Just(-f64::NAN),
+        Just(f64::INFINITY),
+        Just(f64::NEG_INFINITY),
+        Just(f64::MAX),
+        Just(f64::MIN),
+        Just(0.0),
+        Just(-0.0),
+        -1e9..0.0f64,
+        prop::num::f64::ANY,
+    ]
+}
+
+/// Ordinary numbers, sometimes hostile ones.
+fn number() -> impl Strategy<Value = f64> {
+    prop_oneof![8 => -20.0..20.0f64, 1 => hostile()]
+}
+
+/// A few `(index, field, value)` corruptions of an array of `len` entries of `fields` numbers
+/// (none in about a third of the cases).
+fn corruptions(len: usize, fields: usize) -> impl Strategy<Value = Vec<(usize, usize, f64)>> {
+    prop_oneof![
+        1 => Just(Vec::new()),
+        2 => prop::collection::vec((0..len, 0..fields, hostile()), 1..4),
+    ]
+}
+
+fn count(capacity: usize) -> impl Strategy<Value = u32> {
+    prop_oneof![
+        8 => 0..=capacity as u32,
+        1 => Just(capacity as u32 + 1),
+        1 => any::<u32>(),
+    ]
+}
+
+fn stamp() -> impl Strategy<Value = u64> {
+    prop_oneof![
+        8 => 0..=NOW,
+        1 => NOW..NOW + 2 * FUTURE_TOLERANCE_NS,
+        1 => any::<u64>(),
+    ]
+}
+
+fn header() -> impl Strategy<Value = Header> {
+    (any::<u64>(), stamp()).prop_map(|(seq, stamp_ns)| Header { seq, stamp_ns })
+}
+
+fn snapshot() -> impl Strategy<Value = ObstacleSnapshot> {
+    let wire = (-20.0..20.0f64, -20.0..20.0f64, 0.01..3.0f64);
+    (
+        (header(), count(MAX_OBSTACLES)),
+        prop_oneof![8 => 0..=OBSTACLES_KNOWN_FLAGS, 1 => any::<u32>()],
+        prop_oneof![8 => 0.0..1.0f64, 1 => hostile()],
+        prop::collection::vec(wire, MAX_OBSTACLES),
+        corruptions(MAX_OBSTACLES, 3),
+    )
+        .prop_map(|((header, count), flags, period_s, discs, bad)| {
+            let mut m = ObstacleSnapshot {
+                header,
+                count,
+                flags,
+                period_s,
+                ..ObstacleSnapshot::default()
+            };
+            for (slot, (x, y, r)) in m.obstacles.iter_mut().zip(discs) {
+                *slot = ObstacleWire { x, y, r };
+            }
+            for (i, field, v) in bad {
+                let o = &mut m.obstacles[i];
+                *[&mut o.x, &mut o.y, &mut o.r][field] = v;
+            }
+            m
+        })
+}
+
+fn path() -> impl Strategy<Value = PlannedPath> {
+    let ints = (
+        any::<u64>(),
+        any::<u64>(),
+        any::<u64>(),
+        any::<u64>(),
+        any::<u64>(),
+    );
+    let metric = || prop_oneof![8 => 0.0..50.0f64, 1 => hostile()];
+    (
+        (header(), stamp(), stamp(), ints),
+        (metric(), metric(), metric(), number()),
+        (
+            prop_oneof![8 => 0..=PATH_STALE, 1 => any::<u32>()],
+            prop_oneof![8 => 0u32..8, 1 => any::<u32>()],
+            count(MAX_WAYPOINTS),
+        ),
+        prop::collection::vec((-20.0..20.0f64, -20.0..20.0f64), MAX_WAYPOINTS),
+        corruptions(MAX_WAYPOINTS, 2),
+    )
+        .prop_map(|(h, f, codes, points, bad)| {
+            let (header, obstacles_stamp_ns, state_stamp_ns, (a, b, c, d, e)) = h;
+            let (cost, length_m, duration_s, min_clearance_m) = f;
+            let (status, algorithm, count) = codes;
+            let mut m = PlannedPath {
+                header,
+                obstacles_seq: a,
+                obstacles_stamp_ns,
+                state_seq: b,
+                state_stamp_ns,
+                goal_seq: c,
+                cost,
+                length_m,
+                duration_s,
+                min_clearance_m,
+                planning_ns: d,
+                evals: e,
+                status,
+                algorithm,
+                count,
+                ..PlannedPath::default()
+            };
+            for (slot, (x, y)) in m.waypoints.iter_mut().zip(points) {
+                *slot = [x, y];
+            }
+            for (i, field, v) in bad {
+                m.waypoints[i][field] = v;
+            }
+            m
+        })
+}
+
+fn pose() -> impl Strategy<Value = PoseWire> {
+    (number(), number(), number()).prop_map(|(x, y, theta)| PoseWire { x, y, theta })
+}
+
+fn state() -> impl Strategy<Value = RobotState> {
+    (
+        (header(), pose(), pose()),
+        (number(), number(), number(), number(), number(), number()),
+        (prop_oneof![Just(NO_SEQ), any::<u64>()], any::<u64>()),
+        (
+            prop_oneof![3 => 0..=ROBOT_KNOWN_STATUS, 1 => any::<u32>()],
+            any::<u32>(),
+        ),
+    )
+        .prop_map(
+            |((header, odom, truth), f, (goal_seq, path_seq), (status, collisions))| {
+                let (v_mps, omega_radps, distance_m, goal_x, goal_y, min_clearance_m) = f;
+                RobotState {
+                    header,
+                    odom,
+                    truth,
+                    v_mps,
+                    omega_radps,
+                    distance_m,
+                    goal_x,
+                    goal_y,
+                    goal_seq,
+                    path_seq,
+                    status,
+                    collisions,
+                    min_clearance_m,
+                }
+            },
+        )
+}
+
+fn not_nan(values: &[f64]) -> bool {
+    values.iter().all(|v| !v.is_nan())
+}
+
+fn finite(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}
+
+/// One line of TOML-shaped noise: known and unknown keys, table headers, hostile values.
+fn toml_line() -> impl Strategy<Value = String> {
+    let key = prop::sample::select(vec![
+        "name",
+        "bounds",
+        "start",
+        "goal",
+        "start_heading",
+        "start_jitter",
+        "goal_jitter",
+        "x",
+        "y",
+        "r",
+        "period_s",
+        "radius",
+        "max_step",
+        "colour",
+        "obstacles",
+        "dynamics",
+        "\"x\"",
+        "obstacles.x",
+        "dynamics.period_s",
+    ]);
+    let scalar = prop_oneof![
+        number().prop_map(|v| format!("{v:?}")),
+        prop::sample::select(vec![
+            "nan",
+            "+inf",
+            "-inf",
+            "-0.0",
+            "1e400",
+            "99999999999999999999",
+            "0x10",
+            "1_0.0",
+            "true",
+            "\"\"",
+            "\"paper\"",
+            "1979-05-27",
+            "'a'",
+            "\"\\u0000\"",
+            "[]",
+            "{}",
+        ])
+        .prop_map(str::to_owned),
+    ];
+    let array =
+        prop::collection::vec(scalar.clone(), 0..4).prop_map(|v| format!("[{}]", v.join(", ")));
+    let table = (scalar.clone(), scalar.clone(), scalar.clone())
+        .prop_map(|(x, y, r)| format!("{{ x = {x}, y = {y}, r = {r} }}"));
+    let value = prop_oneof![3 => scalar, 3 => array, 1 => table];
+    prop_oneof![
+        6 => (key, value).prop_map(|(k, v)| format!("{k} = {v}")),
+        1 => Just("[[obstacles]]".to_owned()),
+        1 => Just("[dynamics]".to_owned()),
+        1 => Just("[obstacles]".to_owned()),
+        1 => Just("# comment".to_owned()),
+        1 => "[ -~]{0,12}",
+    ]
+}
+
+/// A prefix of valid keys, so the noise often gets past the first missing key.
+const HEAD: &str = "name = \"fuzz\"\nbounds = [-10.0, 10.0]\nstart = [0.0, 0.0]\n\
+                    goal = [5.0, 5.0]\nstart_heading = 0.0\nstart_jitter = 0.5\n\
+                    goal_jitter = 0.5\n";
+
+fn check_parse(text: &str) -> Result<(), TestCaseError> {
+    match Scenario::parse(text, FILE) {
+        Ok(s) => {
+            prop_assert!(s.validate().is_ok());
+            prop_assert!(finite(&[
+                s.lb,
+                s.ub,
+                s.start_heading,
+                s.start_jitter,
+                s.goal_jitter
+            ]));
+            prop_assert!(s.lb < s.ub && s.start_jitter >= 0.0 && s.goal_jitter >= 0.0);
+            prop_assert!(s.obstacles.len() <= MAX_OBSTACLES);
+            for p in [s.start, s.goal] {
+                prop_assert!(finite(&[p.x, p.y]) && s.in_bounds(p));
+                prop_assert!(!s.obstacles.iter().any(|o| o.contains(p)));
+            }
+            for o in &s.obstacles {
+                prop_assert!(finite(&[o.x, o.y, o.r]) && o.r > 0.0);
+            }
+            if let Some(d) = s.dynamics {
+                prop_assert!(finite(&[d.period_s, d.radius, d.max_step]));
+                prop_assert!(d.period_s > 0.0 && d.radius > 0.0 && d.max_step >= 0.0);
+            }
+        }
+        Err(e) => {
+            let msg = e.to_string();
+            prop_assert!(msg.starts_with(FILE), "{}", msg);
+            prop_assert!(!msg.contains('\n'), "not one line: {}", msg);
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn random_bytes_as_scenario_text_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..512)) {
+        check_parse(&String::from_utf8_lossy(&bytes))?;
+    }
+
+    #[test]
+    fn toml_shaped_noise_never_panics_and_accepted_files_obey_every_rule(
+        lines in prop::collection::vec(toml_line(), 0..24),
+        with_head in any::<bool>(),
+    ) {
+        let body = lines.join("\n");
+        let text = if with_head { format!("{HEAD}{body}\n") } else { body };
+        check_parse(&text)?;
+    }
+
+    #[test]
+    fn snapshot_validate_accepts_only_finite_positive_discs(m in snapshot()) {
+        if m.validate(NOW).is_ok() {
+            prop_assert!(m.count as usize <= MAX_OBSTACLES);
+            prop_assert!(m.header.stamp_ns <= NOW + FUTURE_TOLERANCE_NS);
+            prop_assert!(m.flags & !OBSTACLES_KNOWN_FLAGS == 0);
+            prop_assert!(m.period_s.is_finite() && m.period_s >= 0.0);
+            for d in m.discs() {
+                prop_assert!(finite(&[d.x, d.y, d.r]) && d.r > 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn path_validate_accepts_nothing_a_follower_could_trip_on(m in path()) {
+        if m.validate(NOW).is_ok() {
+            prop_assert!(m.count as usize <= MAX_WAYPOINTS);
+            for s in [m.header.stamp_ns, m.obstacles_stamp_ns, m.state_stamp_ns] {
+                prop_assert!(s <= NOW + FUTURE_TOLERANCE_NS);
+            }
+            prop_assert!(m.status <= PATH_STALE && algorithm_name(m.algorithm).is_some());
+            prop_assert!(not_nan(&[m.cost, m.length_m, m.duration_s, m.min_clearance_m]));
+            prop_assert!(m.cost >= 0.0 && m.length_m >= 0.0 && m.duration_s >= 0.0);
+            prop_assert!(m.points().all(|p: Point2| finite(&[p.x, p.y])));
+            prop_assert!(m.status != PATH_OK || m.count >= 2);
+        }
+    }
+
+    #[test]
+    fn state_validate_accepts_no_nan_a_receiver_reads(m in state()) {
+        if m.validate(NOW).is_ok() {
+            prop_assert!(m.header.stamp_ns <= NOW + FUTURE_TOLERANCE_NS);
+            let poses = [m.odom.x, m.odom.y, m.odom.theta, m.truth.x, m.truth.y, m.truth.theta];
+            prop_assert!(finite(&poses) && finite(&[m.v_mps, m.omega_radps, m.distance_m]));
+            prop_assert!(m.distance_m >= 0.0 && !m.min_clearance_m.is_nan());
+            prop_assert!(m.status & !ROBOT_KNOWN_STATUS == 0);
+            // The goal fields are read only when there is a goal (`RobotState::goal`).
+            prop_assert!(m.goal().is_none_or(|g| finite(&[g.x, g.y])));
+        }
+    }
+
+    #[test]
+    fn goal_validate_accepts_only_finite_goals(h in header(), x in number(), y in number()) {
+        let m = Goal::new(h, Point2::new(x, y));
+        if m.validate(NOW).is_ok() {
+            prop_assert!(finite(&[x, y]) && h.stamp_ns <= NOW + FUTURE_TOLERANCE_NS);
+        }
+    }
+
+    #[test]
+    fn seq_tracker_never_accepts_going_back_in_time_or_a_repeat(
+        stream in prop::collection::vec((0u64..6, 0u64..6), 0..40),
+    ) {
+        let mut sut = SeqTracker::new();
+        for (seq, stamp_ns) in stream {
+            let h = Header { seq, stamp_ns };
+            let before = sut.last();
+            match sut.check(&h) {
+                Ok(_) => {
+                    if let Some(last) = before {
+                        prop_assert!(h.stamp_ns >= last.stamp_ns, "{:?} after {:?}", h, last);
+                        prop_assert!(h != last);
+                        prop_assert!(h.seq > last.seq || h.stamp_ns > last.stamp_ns);
+                    }
+                    prop_assert_eq!(sut.last(), Some(h));
+                }
+                Err(_) => prop_assert_eq!(sut.last(), before),
+            }
+        }
+    }
+}
+
+/// The share of `n` values drawn from `strategy` that `accepted` says yes to.
+fn acceptance<T: std::fmt::Debug>(
+    strategy: impl Strategy<Value = T>,
+    accepted: impl Fn(&T) -> bool,
+    n: usize,
+) -> f64 {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let hits = (0..n)
+        .filter(|_| accepted(&strategy.new_tree(&mut runner).expect("a value").current()))
+        .count();
+    hits as f64 / n as f64
+}
+
+#[test]
+fn the_generators_produce_both_accepted_and_rejected_input() {
+    // Otherwise the properties above would hold vacuously.
+    let shares = [
+        (
+            "snapshot",
+            acceptance(snapshot(), |m| m.validate(NOW).is_ok(), 2000),
+        ),
+        (
+            "path",
+            acceptance(path(), |m| m.validate(NOW).is_ok(), 2000),
+        ),
+        (
+            "state",
+            acceptance(state(), |m| m.validate(NOW).is_ok(), 2000),
+        ),
+        (
+            "scenario",
+            acceptance(
+                prop::collection::vec(toml_line(), 0..6),
+                |l| Scenario::parse(&format!("{HEAD}{}\n", l.join("\n")), FILE).is_ok(),
+                2000,
+            ),
+        ),
+    ];
+    for (what, share) in shares {
+        println!("{what}: {share:.3} of the generated input accepted");
+        assert!(
+            (0.02..=0.98).contains(&share),
+            "{what}: {share:.3} accepted"
+        );
+    }
+}
