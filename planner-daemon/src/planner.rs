@@ -251,10 +251,10 @@ impl Planner {
             world.goal,
             world.obstacles,
             self.cfg.bounds,
-            self.cfg.path.clone(),
+            self.cfg.path,
         )?;
         let problem = if refined && self.cfg.refined.safety_margin > 0.0 {
-            let mut p = self.cfg.path.clone();
+            let mut p = self.cfg.path;
             p.clearance += self.cfg.refined.safety_margin;
             PathProblem::new(world.start, world.goal, world.obstacles, self.cfg.bounds, p)?
         } else {
