@@ -119,10 +119,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             })
             .context("WaitSet failed")?;
         match result {
-            WaitSetRunResult::Interrupt | WaitSetRunResult::TerminationRequest => {
-                info!(reason = ?result, "stopping");
+            WaitSetRunResult::TerminationRequest => {
+                info!("stopping on signal");
                 return Ok(());
             }
+            // epoll_wait also fails with EINTR when the process is stopped and continued
+            // (SIGSTOP/SIGTSTP, then SIGCONT), which iceoryx2 reports as `Interrupt`: wait
+            // again. A real SIGINT/SIGTERM is still pending, and the next wait reports it.
+            WaitSetRunResult::Interrupt => debug!("WaitSet interrupted: waiting again"),
             _ => {}
         }
     }
@@ -406,6 +410,7 @@ pub fn status_name(status: u32) -> &'static str {
         PATH_OK => "OK",
         PATH_UNSAFE => "UNSAFE",
         PATH_NO_PATH => "NO_PATH",
+        ipc_types::PATH_STALE => "STALE",
         _ => "?",
     }
 }

@@ -3,5 +3,9 @@
 
 mod support;
 
+mod bad_input;
+mod bad_messages;
+mod faults;
 mod launch;
 mod trip;
+mod walled;

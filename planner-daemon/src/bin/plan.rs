@@ -51,10 +51,10 @@ struct Args {
     #[arg(long, default_value_t = 3)]
     handles: usize,
     /// Obstacle inflation (m): robot radius plus margin; 0 = point robot as in the paper.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     clearance: f64,
     /// Wall-time budget (ms); the default when no budget is given is 100 ms.
-    #[arg(long, group = "budget")]
+    #[arg(long, group = "budget", allow_hyphen_values = true)]
     budget_ms: Option<f64>,
     /// Evaluation budget.
     #[arg(long, group = "budget")]
@@ -79,7 +79,10 @@ fn parse_decision(s: &str) -> Result<Decision, String> {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let args = match Args::try_parse() {
+        Ok(args) => args,
+        Err(e) => return flag_error(&e),
+    };
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -100,6 +103,9 @@ fn run(args: &Args) -> Result<(), String> {
     let budget = budget(args)?;
     if args.handles == 0 {
         return Err("--handles must be at least 1".into());
+    }
+    if args.agents < 4 {
+        return Err(format!("--agents must be at least 4, got {}", args.agents));
     }
     if !(args.clearance.is_finite() && args.clearance >= 0.0) {
         return Err(format!("--clearance must be >= 0, got {}", args.clearance));
@@ -270,4 +276,17 @@ fn print(as_json: bool, out: &Value) -> Result<(), String> {
         None => println!("no collision-free path exists among the obstacles"),
     }
     Ok(())
+}
+
+/// A clap error as one line on stderr (`plan: error: ...`, naming the flag and why), exit
+/// code 2; `--help` and `--version` print as usual and exit 0.
+fn flag_error(e: &clap::Error) -> ExitCode {
+    if !e.use_stderr() {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let text = e.to_string();
+    let first = text.lines().next().unwrap_or("bad arguments");
+    eprintln!("plan: error: {}", first.trim_start_matches("error: "));
+    ExitCode::from(2)
 }
