@@ -4,4 +4,5 @@
 mod support;
 
 mod launch;
+mod soak;
 mod trip;

@@ -4,5 +4,6 @@ pub mod launch;
 pub mod observer;
 pub mod plots;
 pub mod proc;
+pub mod soak;
 pub mod stats;
 pub mod system;

@@ -27,6 +27,13 @@ pub struct SystemConfig {
     pub echo: bool,
     /// How long each daemon may take to say "ready".
     pub ready_timeout: Duration,
+    /// Pin daemon `i` (feed, planner, sim) to one CPU (`sched_setaffinity` before exec).
+    pub pin_cpu: [Option<usize>; 3],
+    /// Start the daemons in a process group of their own, so a terminal's Ctrl-C reaches
+    /// only the supervisor (which then stops them), and have each receive SIGTERM when the
+    /// supervisor's spawning thread dies (`PR_SET_PDEATHSIG`), so none outlives a killed
+    /// supervisor.
+    pub detach: bool,
 }
 
 impl SystemConfig {
@@ -41,6 +48,8 @@ impl SystemConfig {
             extra: Default::default(),
             echo: false,
             ready_timeout: Duration::from_secs(20),
+            pin_cpu: [None; 3],
+            detach: false,
         }
     }
 
@@ -65,7 +74,38 @@ impl SystemConfig {
             _ => {}
         }
         cmd.args(&self.extra[index]);
+        if self.detach {
+            std::os::unix::process::CommandExt::process_group(&mut cmd, 0);
+        }
+        pre_exec(&mut cmd, self.pin_cpu[index], self.detach);
         cmd
+    }
+}
+
+/// Installs the child-side set-up: CPU affinity and the parent-death signal.
+fn pre_exec(cmd: &mut Command, cpu: Option<usize>, death_signal: bool) {
+    use std::os::unix::process::CommandExt;
+    if cpu.is_none() && !death_signal {
+        return;
+    }
+    #[allow(unsafe_code)]
+    // SAFETY: the closure runs in the forked child before exec and only makes two raw
+    // syscalls (sched_setaffinity, prctl), both async-signal-safe; it allocates nothing and
+    // touches no lock. The cpu_set_t is a plain bit set on the stack.
+    unsafe {
+        cmd.pre_exec(move || {
+            if let Some(cpu) = cpu {
+                let mut set: libc::cpu_set_t = std::mem::zeroed();
+                libc::CPU_SET(cpu, &mut set);
+                if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+            }
+            if death_signal {
+                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM);
+            }
+            Ok(())
+        });
     }
 }
 

@@ -1,0 +1,422 @@
+//! What a soak reports: the figures as one serialisable [`Report`] (written as `soak.json`),
+//! the end-of-run table, and the threshold checks that decide the exit code.
+
+use std::fmt::Write as _;
+
+use hdrhistogram::Histogram;
+use serde::Serialize;
+
+use super::procfs::UsageFigures;
+use super::shm::Census;
+use super::trips::TripStats;
+
+/// The percentiles every histogram is exported at.
+pub const PERCENTILES: [f64; 12] = [
+    0.0, 10.0, 25.0, 50.0, 75.0, 90.0, 95.0, 99.0, 99.5, 99.9, 99.99, 100.0,
+];
+
+/// A histogram as a percentile list, in `unit`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Dist {
+    /// Unit of every value: "ms" or "us".
+    pub unit: &'static str,
+    /// Values recorded.
+    pub count: u64,
+    /// Mean.
+    pub mean: f64,
+    /// Median.
+    pub p50: f64,
+    /// 90th percentile.
+    pub p90: f64,
+    /// 99th percentile.
+    pub p99: f64,
+    /// 99.9th percentile.
+    pub p999: f64,
+    /// Largest value.
+    pub max: f64,
+    /// `[percentile, value]` at each of [`PERCENTILES`].
+    pub percentiles: Vec<(f64, f64)>,
+}
+
+impl Dist {
+    /// `h` (recorded in units of `scale` of `unit`, e.g. µs with `unit` "ms", `scale` 1e-3).
+    pub fn of(h: &Histogram<u64>, unit: &'static str, scale: f64) -> Dist {
+        let at = |q: f64| {
+            if h.is_empty() {
+                f64::NAN
+            } else {
+                h.value_at_quantile(q / 100.0) as f64 * scale
+            }
+        };
+        Dist {
+            unit,
+            count: h.len(),
+            mean: if h.is_empty() {
+                f64::NAN
+            } else {
+                h.mean() * scale
+            },
+            p50: at(50.0),
+            p90: at(90.0),
+            p99: at(99.0),
+            p999: at(99.9),
+            max: if h.is_empty() {
+                f64::NAN
+            } else {
+                h.max() as f64 * scale
+            },
+            percentiles: PERCENTILES.iter().map(|&q| (q, at(q))).collect(),
+        }
+    }
+}
+
+/// How the soak was run.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunInfo {
+    /// Scenario file.
+    pub scenario: String,
+    /// Service namespace.
+    pub namespace: String,
+    /// iceoryx2 prefix (domain).
+    pub prefix: String,
+    /// Requested duration (s).
+    pub duration_s: f64,
+    /// Observed duration (s).
+    pub elapsed_s: f64,
+    /// Why the soak ended.
+    pub ended: String,
+    /// Planner budget (ms).
+    pub budget_ms: f64,
+    /// Obstacle period (ms).
+    pub period_ms: f64,
+    /// Obstacles in the field.
+    pub obstacles: usize,
+    /// Largest obstacle step per period (m), when overridden.
+    pub max_step: Option<f64>,
+    /// Seed of the feed and the planner.
+    pub seed: u64,
+    /// CPU the planner was pinned to.
+    pub pin_planner: Option<usize>,
+    /// Online CPUs of the machine.
+    pub cpus: usize,
+    /// Load average (1 min) at the start and at the end.
+    pub loadavg_1m: (f64, f64),
+}
+
+/// The replanning figures.
+#[derive(Debug, Clone, Serialize)]
+pub struct Counts {
+    /// Snapshots counted (from the first planned one on).
+    pub snapshots: u64,
+    /// Snapshots before the planner's first path (not counted).
+    pub startup_snapshots: u64,
+    /// Snapshots that got a path.
+    pub planned: u64,
+    /// `planned` / (`planned` + missed), %.
+    pub planned_pct: f64,
+    /// Missed while the planner was idle.
+    pub skipped: u64,
+    /// Missed because a newer one came while the planner was busy.
+    pub superseded: u64,
+    /// Unresolved at the end (not counted as missed).
+    pub pending_at_end: u64,
+    /// Paths published.
+    pub paths: u64,
+    /// Paths planned again on a snapshot that already had one.
+    pub extra_replans: u64,
+    /// Paths planned on a snapshot older than the newest published before them.
+    pub stale_paths: u64,
+    /// Largest number of snapshots a stale path was behind.
+    pub stale_max_behind: u64,
+    /// Paths over budget.
+    pub overruns: u64,
+    /// Paths not flagged OK.
+    pub paths_not_ok: u64,
+    /// Messages the observer rejected as invalid.
+    pub rejected: u64,
+    /// Robot stop events (moving → stopped: stale, unsafe or no path).
+    pub stop_events: u64,
+    /// Ground-truth collision episodes.
+    pub collisions: u32,
+    /// Smallest ground-truth clearance (m).
+    pub min_clearance_m: f64,
+    /// Robot states received.
+    pub states: u64,
+    /// Trips.
+    pub trips: TripStats,
+}
+
+/// One daemon's resources and exit.
+#[derive(Debug, Clone, Serialize)]
+pub struct DaemonReport {
+    /// Binary name.
+    pub name: String,
+    /// Process id.
+    pub pid: u32,
+    /// CPUs it may run on (`Cpus_allowed_list`).
+    pub cpus_allowed: String,
+    /// CPU and memory.
+    pub usage: Option<UsageFigures>,
+    /// How it exited ("exit 0", or how it crashed).
+    pub exit: String,
+    /// It exited before the soak stopped it.
+    pub crashed: bool,
+}
+
+/// The iceoryx2 file census.
+#[derive(Debug, Clone, Serialize)]
+pub struct ShmReport {
+    /// Directories searched.
+    pub roots: Vec<String>,
+    /// Which files count.
+    pub rule: String,
+    /// Census at the first tick, right after every daemon said ready.
+    pub at_ready: Census,
+    /// Census after the warm-up (the baseline: lazily made connections exist by then).
+    pub start: Census,
+    /// Census at the last sample before the daemons were stopped.
+    pub end: Census,
+    /// `end.files - start.files`.
+    pub growth_files: i64,
+    /// `end.bytes - start.bytes`.
+    pub growth_bytes: i64,
+    /// Files at the end that were not there at the start.
+    pub new_files: Vec<String>,
+    /// Files of the prefix left after every process exited.
+    pub left_after_exit: usize,
+    /// Of those, removed by the soak (only in a domain of its own).
+    pub removed_after_exit: usize,
+}
+
+/// Everything a soak measured (`soak.json`).
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// How it was run.
+    pub run: RunInfo,
+    /// Snapshot published → path published (ms).
+    pub latency_ms: Dist,
+    /// Planning time per cycle (ms).
+    pub planning_ms: Dist,
+    /// Amount over budget of the overrunning cycles (ms).
+    pub overrun_ms: Dist,
+    /// Publish → receive at the observer, per topic (µs).
+    pub hop_us: Hops,
+    /// Counters.
+    pub counts: Counts,
+    /// Each daemon: feed, planner, sim.
+    pub daemons: Vec<DaemonReport>,
+    /// The soak process itself (the observer).
+    pub observer: Option<UsageFigures>,
+    /// Planner CPU to expect: budget / period (% of one core).
+    pub expected_planner_cpu_pct: f64,
+    /// The iceoryx2 files of the run's prefix.
+    pub shm: ShmReport,
+    /// Latency over time: `[t s, max ms]` and `[t s, mean ms]` per bin.
+    pub latency_series: LatencySeries,
+    /// Thresholds broken and crashes (empty: the soak passed).
+    pub failures: Vec<String>,
+}
+
+/// One IPC hop per topic.
+#[derive(Debug, Clone, Serialize)]
+pub struct Hops {
+    /// `obstacles`.
+    pub obstacles: Dist,
+    /// `path`.
+    pub path: Dist,
+    /// `robot_state`.
+    pub robot_state: Dist,
+}
+
+/// Latency over time.
+#[derive(Debug, Clone, Serialize)]
+pub struct LatencySeries {
+    /// Bin width (s).
+    pub bin_s: f64,
+    /// Largest latency per bin.
+    pub max_ms: Vec<(f64, f64)>,
+    /// Mean latency per bin.
+    pub mean_ms: Vec<(f64, f64)>,
+}
+
+/// Limits given by flag; `None` = not checked.
+#[derive(Debug, Clone, Default)]
+pub struct Thresholds {
+    /// Replanning latency p99 at most (ms).
+    pub max_p99_ms: Option<f64>,
+    /// Overrunning cycles at most.
+    pub max_overruns: Option<u64>,
+    /// RSS growth of any daemon after the warm-up at most (kB).
+    pub max_rss_growth_kb: Option<i64>,
+    /// Snapshots that got a path at least (%).
+    pub min_planned_pct: Option<f64>,
+    /// Growth of the prefix's iceoryx2 files at most.
+    pub max_shm_growth: Option<i64>,
+}
+
+impl Thresholds {
+    /// The limits `r` breaks, each naming its figure.
+    pub fn check(&self, r: &Report) -> Vec<String> {
+        let mut out = Vec::new();
+        if let Some(max) = self.max_p99_ms
+            && (r.latency_ms.p99.is_nan() || r.latency_ms.p99 > max)
+        {
+            out.push(format!(
+                "latency_ms.p99 = {:.2} ms > --max-p99-ms {max}",
+                r.latency_ms.p99
+            ));
+        }
+        if let Some(max) = self.max_overruns
+            && r.counts.overruns > max
+        {
+            out.push(format!(
+                "counts.overruns = {} > --max-overruns {max}",
+                r.counts.overruns
+            ));
+        }
+        if let Some(max) = self.max_rss_growth_kb {
+            for d in &r.daemons {
+                if let Some(u) = &d.usage
+                    && u.rss_growth_kb > max
+                {
+                    out.push(format!(
+                        "{}: rss_growth_kb = {} > --max-rss-growth-kb {max}",
+                        d.name, u.rss_growth_kb
+                    ));
+                }
+            }
+        }
+        if let Some(min) = self.min_planned_pct
+            && (r.counts.planned_pct.is_nan() || r.counts.planned_pct < min)
+        {
+            out.push(format!(
+                "counts.planned_pct = {:.1} % < --min-planned-pct {min}",
+                r.counts.planned_pct
+            ));
+        }
+        if let Some(max) = self.max_shm_growth
+            && r.shm.growth_files > max
+        {
+            out.push(format!(
+                "shm.growth_files = {} > --max-shm-growth {max}",
+                r.shm.growth_files
+            ));
+        }
+        out
+    }
+}
+
+/// The end-of-run table.
+pub fn table(r: &Report) -> String {
+    let mut s = String::new();
+    let run = &r.run;
+    let _ = writeln!(
+        s,
+        "soak {} ({}): {:.0} s, {}; budget {} ms, period {} ms, {} obstacles{}",
+        run.namespace,
+        run.scenario,
+        run.elapsed_s,
+        run.ended,
+        run.budget_ms,
+        run.period_ms,
+        run.obstacles,
+        run.pin_planner
+            .map_or(String::new(), |c| format!(", planner pinned to CPU {c}"))
+    );
+    let _ = writeln!(
+        s,
+        "{:<26} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "figure", "count", "p50", "p90", "p99", "p99.9", "max"
+    );
+    let rows = [
+        ("latency snapshot->path", &r.latency_ms),
+        ("planning time", &r.planning_ms),
+        ("overrun (over budget)", &r.overrun_ms),
+        ("IPC hop obstacles", &r.hop_us.obstacles),
+        ("IPC hop path", &r.hop_us.path),
+        ("IPC hop robot_state", &r.hop_us.robot_state),
+    ];
+    for (name, d) in rows {
+        let v = |x: f64| format!("{x:.3}");
+        let _ = writeln!(
+            s,
+            "{:<26} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9}",
+            format!("{name} ({})", d.unit),
+            d.count,
+            v(d.p50),
+            v(d.p90),
+            v(d.p99),
+            v(d.p999),
+            v(d.max)
+        );
+    }
+    let c = &r.counts;
+    let _ = writeln!(
+        s,
+        "snapshots {} | planned {} ({:.1} %) | superseded {} | skipped {} | stale paths {} (max {} behind) | overruns {} | not OK {}",
+        c.snapshots,
+        c.planned,
+        c.planned_pct,
+        c.superseded,
+        c.skipped,
+        c.stale_paths,
+        c.stale_max_behind,
+        c.overruns,
+        c.paths_not_ok
+    );
+    let _ = writeln!(
+        s,
+        "trips {} reached, {} timed out | stops {} | collisions {} | min clearance {:.3} m | rejected {}",
+        c.trips.reached,
+        c.trips.timed_out,
+        c.stop_events,
+        c.collisions,
+        c.min_clearance_m,
+        c.rejected
+    );
+    let _ = writeln!(
+        s,
+        "{:<15} {:>8} {:>9} {:>10} {:>10} {:>10} {:>10}  exit",
+        "process", "cpu %", "peak %", "rss0 kB", "rss kB", "growth kB", "peak kB"
+    );
+    let observer = r.observer.as_ref().map(|u| ("soak (observer)", u, "-"));
+    let daemons = r.daemons.iter().filter_map(|d| {
+        d.usage
+            .as_ref()
+            .map(|u| (d.name.as_str(), u, d.exit.as_str()))
+    });
+    for (name, u, exit) in daemons.chain(observer) {
+        let _ = writeln!(
+            s,
+            "{:<15} {:>8.2} {:>9.1} {:>10} {:>10} {:>10} {:>10}  {exit}",
+            name,
+            u.cpu_pct,
+            u.cpu_peak_interval_pct,
+            u.rss_baseline_kb,
+            u.rss_end_kb,
+            u.rss_growth_kb,
+            u.peak_rss_kb
+        );
+    }
+    let _ = writeln!(
+        s,
+        "expected planner CPU ~ budget/period = {:.1} % | iceoryx2 files {} -> {} ({:+} files, {:+} B), {} left after exit",
+        r.expected_planner_cpu_pct,
+        r.shm.start.files,
+        r.shm.end.files,
+        r.shm.growth_files,
+        r.shm.growth_bytes,
+        r.shm.left_after_exit
+    );
+    if r.failures.is_empty() {
+        let _ = writeln!(s, "result: ok");
+    } else {
+        for f in &r.failures {
+            let _ = writeln!(s, "FAILED: {f}");
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests;

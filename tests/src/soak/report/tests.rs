@@ -1,0 +1,175 @@
+use super::*;
+use crate::soak::figures::histogram_us;
+
+fn usage(growth: i64) -> UsageFigures {
+    UsageFigures {
+        cpu_pct: 25.0,
+        cpu_peak_interval_pct: 40.0,
+        cpu_s: 15.0,
+        rss_baseline_kb: 4000,
+        rss_end_kb: (4000 + growth) as u64,
+        rss_growth_kb: growth,
+        rss_slope_kb_per_min: 0.0,
+        peak_rss_kb: 4500,
+        samples: 30,
+    }
+}
+
+fn report(latency_ms: &[u64], overruns: u64, growth: i64, shm_growth: i64) -> Report {
+    let mut h = histogram_us();
+    for &ms in latency_ms {
+        h.record(ms * 1000).unwrap();
+    }
+    let empty = Dist::of(&histogram_us(), "us", 1.0);
+    let census = Census::default();
+    Report {
+        run: RunInfo {
+            scenario: "paper-dynamic.toml".into(),
+            namespace: "ns".into(),
+            prefix: "pfx".into(),
+            duration_s: 60.0,
+            elapsed_s: 60.0,
+            ended: "duration elapsed".into(),
+            budget_ms: 50.0,
+            period_ms: 200.0,
+            obstacles: 4,
+            max_step: None,
+            seed: 0,
+            pin_planner: Some(1),
+            cpus: 2,
+            loadavg_1m: (1.0, 1.0),
+        },
+        latency_ms: Dist::of(&h, "ms", 1e-3),
+        planning_ms: Dist::of(&h, "ms", 1e-3),
+        overrun_ms: Dist::of(&histogram_us(), "ms", 1e-3),
+        hop_us: Hops {
+            obstacles: empty.clone(),
+            path: empty.clone(),
+            robot_state: empty,
+        },
+        counts: Counts {
+            snapshots: 300,
+            startup_snapshots: 1,
+            planned: 297,
+            planned_pct: 99.0,
+            skipped: 0,
+            superseded: 3,
+            pending_at_end: 1,
+            paths: 310,
+            extra_replans: 13,
+            stale_paths: 0,
+            stale_max_behind: 0,
+            overruns,
+            paths_not_ok: 0,
+            rejected: 0,
+            stop_events: 0,
+            collisions: 0,
+            min_clearance_m: 0.4,
+            states: 3000,
+            trips: TripStats::default(),
+        },
+        daemons: vec![DaemonReport {
+            name: "planner-daemon".into(),
+            pid: 1,
+            cpus_allowed: "1".into(),
+            usage: Some(usage(growth)),
+            exit: "exit 0".into(),
+            crashed: false,
+        }],
+        observer: Some(usage(0)),
+        expected_planner_cpu_pct: 25.0,
+        shm: ShmReport {
+            roots: vec!["/dev/shm".into()],
+            rule: "name starts with the prefix".into(),
+            at_ready: census.clone(),
+            start: census.clone(),
+            end: census,
+            growth_files: shm_growth,
+            growth_bytes: 0,
+            new_files: vec![],
+            left_after_exit: 1,
+            removed_after_exit: 1,
+        },
+        latency_series: LatencySeries {
+            bin_s: 1.0,
+            max_ms: vec![(0.5, 51.0)],
+            mean_ms: vec![(0.5, 50.5)],
+        },
+        failures: vec![],
+    }
+}
+
+#[test]
+fn dist_reports_percentiles_in_its_unit() {
+    let mut h = histogram_us();
+    for us in 1..=1000 {
+        h.record(us * 100).unwrap();
+    }
+    let d = Dist::of(&h, "ms", 1e-3);
+    assert_eq!(d.count, 1000);
+    assert!((d.p50 - 50.0).abs() < 0.1, "{d:?}");
+    assert!((d.p99 - 99.0).abs() < 0.1, "{d:?}");
+    assert!((d.max - 100.0).abs() < 0.1, "{d:?}");
+    assert_eq!(d.percentiles.len(), PERCENTILES.len());
+    assert!(d.percentiles.windows(2).all(|w| w[0].1 <= w[1].1));
+    assert!(Dist::of(&histogram_us(), "ms", 1e-3).p99.is_nan());
+}
+
+#[test]
+fn thresholds_name_the_broken_figure() {
+    let th = Thresholds {
+        max_p99_ms: Some(52.0),
+        max_overruns: Some(2),
+        max_rss_growth_kb: Some(1024),
+        min_planned_pct: Some(90.0),
+        max_shm_growth: Some(0),
+    };
+    assert!(th.check(&report(&[50, 51], 2, 10, 0)).is_empty());
+    let broken = th.check(&report(&[50, 60], 3, 2048, 1));
+    assert_eq!(broken.len(), 4, "{broken:?}");
+    assert!(broken[0].starts_with("latency_ms.p99"));
+    assert!(broken[1].starts_with("counts.overruns"));
+    assert!(broken[2].starts_with("planner-daemon: rss_growth_kb"));
+    assert!(broken[3].starts_with("shm.growth_files"));
+    // No latency at all cannot pass a latency limit.
+    assert_eq!(th.check(&report(&[], 0, 0, 0)).len(), 1);
+    assert!(
+        Thresholds::default()
+            .check(&report(&[], 9, 9999, 9))
+            .is_empty()
+    );
+}
+
+#[test]
+fn table_and_json_carry_every_figure() {
+    let mut r = report(&[50, 51], 0, 0, 0);
+    let t = table(&r);
+    for needle in [
+        "latency snapshot->path (ms)",
+        "IPC hop path (us)",
+        "planner-daemon",
+        "soak (observer)",
+        "result: ok",
+    ] {
+        assert!(t.contains(needle), "{needle} missing in\n{t}");
+    }
+    r.failures
+        .push("counts.overruns = 3 > --max-overruns 2".into());
+    assert!(table(&r).contains("FAILED: counts.overruns"));
+    let v: serde_json::Value = serde_json::to_value(&r).unwrap();
+    for key in [
+        "run",
+        "latency_ms",
+        "planning_ms",
+        "overrun_ms",
+        "hop_us",
+        "counts",
+        "daemons",
+        "shm",
+        "latency_series",
+        "failures",
+    ] {
+        assert!(v.get(key).is_some(), "{key}");
+    }
+    assert_eq!(v["latency_ms"]["percentiles"].as_array().unwrap().len(), 12);
+}
