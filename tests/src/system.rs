@@ -175,3 +175,59 @@ impl System {
             .collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pinned_detached_child_runs_on_one_cpu_in_its_own_group() {
+        let mut cmd = Command::new("sh");
+        cmd.args([
+            "-c",
+            "grep Cpus_allowed_list /proc/$$/status; echo $$ $(cut -d' ' -f5 /proc/$$/stat)",
+        ]);
+        std::os::unix::process::CommandExt::process_group(&mut cmd, 0);
+        pre_exec(&mut cmd, Some(0), true);
+        let out = cmd.output().expect("run sh");
+        let text = String::from_utf8_lossy(&out.stdout);
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next().map(|l| l.split_whitespace().last()),
+            Some(Some("0")),
+            "{text}"
+        );
+        let ids: Vec<&str> = lines.next().unwrap_or("").split(' ').collect();
+        assert_eq!(ids.len(), 2, "{text}");
+        assert_eq!(
+            ids[0], ids[1],
+            "pid should lead its own process group: {text}"
+        );
+    }
+
+    #[test]
+    fn commands_carry_the_common_flags() {
+        let mut cfg = SystemConfig::new(PathBuf::from("s.toml"), "ns");
+        cfg.prefix = Some("pfx_".into());
+        cfg.budget_ms = 20.0;
+        cfg.extra[0] = vec!["--period-ms".into(), "50".into()];
+        let args = |i: usize| -> Vec<String> {
+            cfg.command(i)
+                .get_args()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect()
+        };
+        let feed = args(0);
+        assert!(
+            feed.windows(2).any(|w| w == ["--period-ms", "50"]),
+            "{feed:?}"
+        );
+        assert!(feed.windows(2).any(|w| w == ["--iox-prefix", "pfx_"]));
+        let planner = args(1);
+        assert!(
+            planner.windows(2).any(|w| w == ["--budget-ms", "20"]),
+            "{planner:?}"
+        );
+        assert!(!args(2).iter().any(|a| a == "--budget-ms"));
+    }
+}
