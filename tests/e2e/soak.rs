@@ -17,8 +17,12 @@ const RSS_GROWTH_KB: i64 = 8 * 1024;
 #[test]
 fn short_soak_holds_its_thresholds() {
     let out = std::env::temp_dir().join(unique_name("e2e_soak"));
+    // Build the daemons here if missing, so the soak itself never runs cargo (it would
+    // when CARGO is set) and its 30 s are spent soaking.
+    let _ = bin("planner-daemon");
     let mut cmd = std::process::Command::new(bin("soak"));
-    cmd.arg("--scenario")
+    cmd.env_remove("CARGO")
+        .arg("--scenario")
         .arg(scenario("paper-dynamic.toml"))
         .args(["--duration-s", "30", "--live-s", "0"])
         .args(["--budget-ms", &BUDGET_MS.to_string()])

@@ -388,8 +388,8 @@ pub fn write_outputs(r: &Report, dir: &Path) -> Result<()> {
     crate::plots::plot_series(
         &dir.join("latency.svg"),
         &format!(
-            "snapshot -> path latency, {} (budget {} ms, period {} ms, {} obstacles)",
-            r.run.namespace, r.run.budget_ms, r.run.period_ms, r.run.obstacles
+            "snapshot -> path latency (budget {} ms, period {} ms, {} obstacles)",
+            r.run.budget_ms, r.run.period_ms, r.run.obstacles
         ),
         "time (s)",
         "latency (ms)",

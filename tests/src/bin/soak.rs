@@ -156,10 +156,13 @@ fn main() -> ExitCode {
     system.echo = args.verbose;
     system.detach = true;
     system.pin_cpu[1] = args.pin_planner;
-    let feed = &mut system.extra[0];
     if let Some(p) = args.period_ms {
-        feed.extend(["--period-ms".into(), p.to_string()]);
+        // The feed publishes at this period; the simulator's path age limit follows it.
+        for i in [0, 2] {
+            system.extra[i].extend(["--period-ms".into(), p.to_string()]);
+        }
     }
+    let feed = &mut system.extra[0];
     if total > have {
         feed.extend(["--obstacles".into(), (total - have).to_string()]);
     }
