@@ -317,6 +317,8 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
             pending_at_end: f.pending_at_end(),
             paths: f.paths,
             extra_replans: f.extra_replans,
+            goal_replans: f.goal_replans,
+            idle_at_goal: f.idle_at_goal,
             stale_paths: f.stale_paths,
             stale_max_behind: f.stale_max_behind,
             overruns: f.overruns,

@@ -7,12 +7,16 @@
 //!
 //! Definitions (per path `p` planned on snapshot `q = p.obstacles_seq`):
 //! - *latency*: `p.stamp − q.stamp`, for the first path planned on each snapshot only (a
-//!   replan on the same snapshot, e.g. for a new goal, is counted as `extra_replans`);
+//!   replan on the same snapshot is counted as `extra_replans`), and not for the first path
+//!   to a new goal (`goal_replans`: the planner idles while the robot is at its goal and
+//!   replans when the goal message comes, on the snapshot it has, however old);
 //! - *planning time*: `p.planning_ns`, every path; an *overrun* is `planning_ns > budget_ns`,
 //!   its amount goes to `overrun_us`;
 //! - a snapshot older than `q` still unplanned when `p` appears got no path: *superseded*
 //!   when it was published while the planner was busy (before the previous path), else
 //!   *skipped* (the planner was idle and still did not plan it);
+//! - snapshots left unplanned when a new goal's first path appears came while the planner
+//!   idled at the reached goal: `idle_at_goal`, neither planned nor missed;
 //! - `p` is *stale* when a snapshot newer than `q` was published before `p`.
 //!
 //! Snapshots published before the planner's first path (start-up) are not counted; those
@@ -43,6 +47,7 @@ struct PathFacts {
     planning_ns: u64,
     budget_ns: u64,
     status: u32,
+    goal_seq: u64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -133,8 +138,12 @@ pub struct Figures {
     pub superseded: u64,
     /// Paths published.
     pub paths: u64,
-    /// Paths planned on a snapshot that already had one (new goal, repeated replan).
+    /// Paths planned again on a snapshot that already had one, for the same goal.
     pub extra_replans: u64,
+    /// First paths to a new goal (not in the latency).
+    pub goal_replans: u64,
+    /// Snapshots that came while the planner idled at a reached goal.
+    pub idle_at_goal: u64,
     /// Paths planned on a snapshot older than the newest published before them.
     pub stale_paths: u64,
     /// Largest number of snapshots a stale path was behind.
@@ -167,6 +176,8 @@ impl Figures {
             superseded: 0,
             paths: 0,
             extra_replans: 0,
+            goal_replans: 0,
+            idle_at_goal: 0,
             stale_paths: 0,
             stale_max_behind: 0,
             overruns: 0,
@@ -194,6 +205,7 @@ impl Figures {
                 planning_ns: p.msg.planning_ns,
                 budget_ns: p.msg.budget_ns,
                 status: p.msg.status,
+                goal_seq: p.msg.goal_seq,
             })
         }));
     }
@@ -271,13 +283,20 @@ impl Figures {
             self.stale_paths += 1;
             self.stale_max_behind = self.stale_max_behind.max(newest - q);
         }
-        if self.last_first_seq.is_some_and(|s| s >= q) {
+        let new_goal = self.last_path.is_some_and(|l| l.goal_seq != p.goal_seq);
+        let new_snapshot = self.last_first_seq.is_none_or(|s| s < q);
+        if new_goal {
+            self.goal_replans += 1;
+        } else if !new_snapshot {
             self.extra_replans += 1;
-        } else {
+        }
+        if new_snapshot {
             self.last_first_seq = Some(q);
-            let us = (p.stamp_ns.saturating_sub(p.obstacles_stamp_ns) / 1000).max(1);
-            let _ = self.latency_us.record(us);
-            self.series.push(p.obstacles_stamp_ns, us);
+            if !new_goal {
+                let us = (p.stamp_ns.saturating_sub(p.obstacles_stamp_ns) / 1000).max(1);
+                let _ = self.latency_us.record(us);
+                self.series.push(p.obstacles_stamp_ns, us);
+            }
             let busy_until = self.last_path.map_or(0, |l| l.stamp_ns);
             while let Some(&(s, stamp)) = self.pending.front() {
                 if s > q {
@@ -287,6 +306,8 @@ impl Figures {
                 self.snapshots += 1;
                 if s == q {
                     self.planned += 1;
+                } else if new_goal {
+                    self.idle_at_goal += 1;
                 } else if stamp < busy_until {
                     self.superseded += 1;
                 } else {

@@ -122,8 +122,12 @@ pub struct Counts {
     pub pending_at_end: u64,
     /// Paths published.
     pub paths: u64,
-    /// Paths planned again on a snapshot that already had one.
+    /// Paths planned again on a snapshot that already had one, for the same goal.
     pub extra_replans: u64,
+    /// First paths to a new goal (not in the latency).
+    pub goal_replans: u64,
+    /// Snapshots that came while the planner idled at a reached goal (not missed).
+    pub idle_at_goal: u64,
     /// Paths planned on a snapshot older than the newest published before them.
     pub stale_paths: u64,
     /// Largest number of snapshots a stale path was behind.
@@ -353,12 +357,14 @@ pub fn table(r: &Report) -> String {
     let c = &r.counts;
     let _ = writeln!(
         s,
-        "snapshots {} | planned {} ({:.1} %) | superseded {} | skipped {} | stale paths {} (max {} behind) | overruns {} | not OK {}",
+        "snapshots {} | planned {} ({:.1} %) | superseded {} | skipped {} | idle at goal {} | goal replans {} | stale paths {} (max {} behind) | overruns {} | not OK {}",
         c.snapshots,
         c.planned,
         c.planned_pct,
         c.superseded,
         c.skipped,
+        c.idle_at_goal,
+        c.goal_replans,
         c.stale_paths,
         c.stale_max_behind,
         c.overruns,

@@ -19,6 +19,9 @@ pub struct Trips {
     origin: Option<(Point2, u64)>,
     /// The goal sent last: its point, seq, and when it was sent (ns); `None` once acknowledged.
     awaiting: Option<(Point2, u64, u64)>,
+    /// The current trip has shown a state without REACHED (the simulator may still report
+    /// the previous goal's REACHED right after taking up a new goal).
+    underway: bool,
     stats: TripStats,
 }
 
@@ -53,6 +56,7 @@ impl Trips {
             timeout_ns,
             origin: None,
             awaiting: None,
+            underway: false,
             stats: TripStats::default(),
         }
     }
@@ -75,6 +79,7 @@ impl Trips {
         if let Some((goal, seq, sent)) = self.awaiting {
             if s.goal_seq == seq {
                 self.awaiting = None;
+                self.underway = false;
                 self.origin = Some((origin, now_ns));
                 return Action::Wait;
             }
@@ -85,7 +90,10 @@ impl Trips {
             return Action::Wait;
         }
         let took = now_ns.saturating_sub(started);
-        if s.has(ROBOT_REACHED) {
+        if !s.has(ROBOT_REACHED) {
+            self.underway = true;
+        }
+        if s.has(ROBOT_REACHED) && self.underway {
             self.stats.reached += 1;
             self.stats.longest_trip_s = self.stats.longest_trip_s.max(took as f64 * 1e-9);
         } else if took >= self.timeout_ns {
@@ -140,6 +148,11 @@ mod tests {
             t.tick(Some(&state(3.0, 1.0, 0, true)), 11 * S),
             Action::Wait
         );
+        // Taken up, but the simulator still says REACHED for a moment: not a new arrival.
+        for _ in 0..2 {
+            let a = t.tick(Some(&state(3.0, 1.0, 1, true)), 11 * S);
+            assert_eq!(a, Action::Wait);
+        }
         assert_eq!(
             t.tick(Some(&state(3.0, 1.0, 1, false)), 11 * S),
             Action::Wait

@@ -26,6 +26,7 @@ fn path(seq: u64, snap_ms: u64, pub_ms: u64, planning_ms: u64) -> PathSeen {
     msg.planning_ns = planning_ms * MS;
     msg.budget_ns = 50 * MS;
     msg.status = PATH_OK;
+    msg.goal_seq = 0;
     PathSeen {
         msg,
         recv_ns: pub_ms * MS + 10_000,
@@ -75,7 +76,7 @@ fn busy_planner_supersedes_idle_planner_skips() {
         path(1, 100, 180, 80),
         path(3, 170, 240, 60),
         path(5, 400, 460, 60),
-        path(5, 400, 520, 55), // a new goal: replanned on the same snapshot
+        path(5, 400, 520, 55), // replanned on the same snapshot
     ];
     f.ingest(&snaps, &paths);
     f.process_until(u64::MAX);
@@ -118,4 +119,26 @@ fn unsafe_paths_and_repeats_are_counted() {
     assert_eq!(f.planned, 1);
     assert_eq!(f.snapshots, 1, "the repeated snapshot counts once");
     assert_eq!(f.overruns, 0);
+}
+
+#[test]
+fn a_new_goal_path_is_no_latency_and_idle_snapshots_are_not_missed() {
+    let mut f = Figures::new(0, 1000 * MS);
+    let mut to_new_goal = path(3, 400, 450, 45);
+    to_new_goal.msg.goal_seq = 1;
+    let mut again = path(3, 400, 520, 50);
+    again.msg.goal_seq = 1;
+    let mut next = path(4, 600, 640, 40);
+    next.msg.goal_seq = 1;
+    // 1 planned; the robot reaches its goal, the planner idles through 2; the new goal
+    // comes at 410 and is planned on 3 (latency 50 ms would be the wait, not replanning).
+    f.ingest(
+        &[snap(1, 0), snap(2, 200), snap(3, 400), snap(4, 600)],
+        &[path(1, 0, 45, 45), to_new_goal, again, next],
+    );
+    f.process_until(u64::MAX);
+    assert_eq!((f.goal_replans, f.extra_replans), (1, 1));
+    assert_eq!((f.planned, f.idle_at_goal, f.missed()), (3, 1, 0));
+    assert_eq!(f.latency_us.len(), 2, "only the snapshot-triggered paths");
+    assert_eq!(f.planned_pct(), 100.0);
 }

@@ -57,6 +57,8 @@ fn report(latency_ms: &[u64], overruns: u64, growth: i64, shm_growth: i64) -> Re
             pending_at_end: 1,
             paths: 310,
             extra_replans: 13,
+            goal_replans: 2,
+            idle_at_goal: 1,
             stale_paths: 0,
             stale_max_behind: 0,
             overruns,
