@@ -68,7 +68,11 @@ pub struct Record {
     pub reached_stamp_ns: Option<u64>,
     /// Times the robot went from moving to a stopped state (stale, unsafe or no path).
     pub stop_events: u64,
-    /// Publish → receive (ns) of obstacle snapshots.
+    /// Stop events by cause: `[stale, unsafe, no path]` (a stop with several bits counts for
+    /// each; "no path" includes the short wait for the first path to a new goal).
+    pub stops_by_cause: [u64; 3],
+    /// Publish → receive (ns) of obstacle snapshots. The hop histograms leave out messages
+    /// published before observation started (history handed to a late subscriber).
     pub hop_obstacles: Histogram<u64>,
     /// Publish → receive (ns) of paths.
     pub hop_path: Histogram<u64>,
@@ -92,6 +96,7 @@ impl Record {
             last_state: None,
             reached_stamp_ns: None,
             stop_events: 0,
+            stops_by_cause: [0; 3],
             hop_obstacles: hist(),
             hop_path: hist(),
             hop_state: hist(),
@@ -122,9 +127,11 @@ impl Record {
             self.rejected += 1;
             return;
         }
-        let _ = self
-            .hop_obstacles
-            .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        if m.header.stamp_ns >= self.start_ns {
+            let _ = self
+                .hop_obstacles
+                .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        }
         self.snapshots.push(SnapshotSeen {
             seq: m.header.seq,
             stamp_ns: m.header.stamp_ns,
@@ -137,9 +144,11 @@ impl Record {
             self.rejected += 1;
             return;
         }
-        let _ = self
-            .hop_path
-            .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        if m.header.stamp_ns >= self.start_ns {
+            let _ = self
+                .hop_path
+                .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        }
         self.paths.push(PathSeen {
             msg: *m,
             recv_ns: now,
@@ -151,9 +160,11 @@ impl Record {
             self.rejected += 1;
             return;
         }
-        let _ = self
-            .hop_state
-            .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        if m.header.stamp_ns >= self.start_ns {
+            let _ = self
+                .hop_state
+                .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        }
         self.states += 1;
         if self.first_state.is_none() {
             self.first_state = Some(*m);
@@ -165,6 +176,14 @@ impl Record {
             }
             if prev.status & STOPPED_BITS == 0 && m.status & STOPPED_BITS != 0 {
                 self.stop_events += 1;
+                let causes = [
+                    ROBOT_STOPPED_STALE,
+                    ROBOT_STOPPED_UNSAFE,
+                    ROBOT_STOPPED_NO_PATH,
+                ];
+                for (n, bit) in self.stops_by_cause.iter_mut().zip(causes) {
+                    *n += u64::from(m.status & bit != 0);
+                }
             }
         }
         if m.has(ROBOT_REACHED) && self.reached_stamp_ns.is_none() {
@@ -180,13 +199,17 @@ pub struct Control {
 }
 
 impl Control {
-    /// Publishes a new goal (a new trip); returns its sequence number.
+    /// Publishes a new goal (a new trip); returns its sequence number (always >= 1: goal
+    /// seq 0 is the scenario's own goal, which planner and simulator never take from a message).
     pub fn send_goal(&mut self, p: Point2) -> Result<u64> {
         let topic = self
             .goal
             .as_mut()
             .context("this observer does not publish goals")?;
-        let header = topic.next_header();
+        let mut header = topic.next_header();
+        if header.seq == 0 {
+            header = topic.next_header();
+        }
         let seq = header.seq;
         topic
             .send(&Goal::new(header, p))

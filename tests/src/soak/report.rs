@@ -140,6 +140,12 @@ pub struct Counts {
     pub rejected: u64,
     /// Robot stop events (moving → stopped: stale, unsafe or no path).
     pub stop_events: u64,
+    /// Stops with a stale path (or stale obstacles).
+    pub stops_stale: u64,
+    /// Stops on a path flagged unsafe.
+    pub stops_unsafe: u64,
+    /// Stops without a path to follow (includes the wait for a new goal's first path).
+    pub stops_no_path: u64,
     /// Ground-truth collision episodes.
     pub collisions: u32,
     /// Smallest ground-truth clearance (m).
@@ -372,10 +378,13 @@ pub fn table(r: &Report) -> String {
     );
     let _ = writeln!(
         s,
-        "trips {} reached, {} timed out | stops {} | collisions {} | min clearance {:.3} m | rejected {}",
+        "trips {} reached, {} timed out | stops {} (stale {}, unsafe {}, no path {}) | collisions {} | min clearance {:.3} m | rejected {}",
         c.trips.reached,
         c.trips.timed_out,
         c.stop_events,
+        c.stops_stale,
+        c.stops_unsafe,
+        c.stops_no_path,
         c.collisions,
         c.min_clearance_m,
         c.rejected

@@ -77,7 +77,7 @@ impl Trips {
             return Action::Wait;
         };
         if let Some((goal, seq, sent)) = self.awaiting {
-            if s.goal_seq == seq {
+            if s.goal_seq == seq && s.goal().is_some_and(|g| g.dist(goal) < 1e-6) {
                 self.awaiting = None;
                 self.underway = false;
                 self.origin = Some((origin, now_ns));
@@ -119,6 +119,7 @@ mod tests {
 
     const S: u64 = 1_000_000_000;
 
+    /// A state at (x, y); goal seq 1 is (-4, -2), any other (0, 0).
     fn state(x: f64, y: f64, goal_seq: u64, reached: bool) -> RobotState {
         let mut s = RobotState {
             goal_seq,
@@ -127,6 +128,9 @@ mod tests {
         };
         s.truth.x = x;
         s.truth.y = y;
+        if goal_seq == 1 {
+            (s.goal_x, s.goal_y) = (-4.0, -2.0);
+        }
         s
     }
 
@@ -185,5 +189,19 @@ mod tests {
             Action::Wait
         );
         assert_eq!(t.stats().goals_sent, 2);
+    }
+
+    #[test]
+    fn only_the_sent_goal_acknowledges() {
+        let mut t = Trips::new(100 * S);
+        t.tick(Some(&state(0.0, 0.0, 0, false)), 0);
+        t.sent(Point2::new(5.0, 5.0), 1, S);
+        // Seq 1 but another point (-4, -2): not ours, so it is resent after 2 s.
+        assert_eq!(
+            t.tick(Some(&state(0.0, 0.0, 1, false)), 2 * S),
+            Action::Wait
+        );
+        let a = t.tick(Some(&state(0.0, 0.0, 1, false)), 3 * S);
+        assert_eq!(a, Action::Send(Point2::new(5.0, 5.0)));
     }
 }
