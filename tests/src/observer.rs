@@ -276,10 +276,11 @@ pub fn observe(
     let mut record = Record::new();
     let result = waitset
         .wait_and_process(|id| {
-            let now = now_ns();
-            obstacles.drain(|m| record.on_snapshot(m, now));
-            paths.drain(|m| record.on_path(m, now));
-            states.drain(|m| record.on_state(m, now));
+            // The clock is read per message: one reading per wake would judge a message
+            // published after it, while the observer was preempted, as from the future.
+            obstacles.drain(|m| record.on_snapshot(m, now_ns()));
+            paths.drain(|m| record.on_path(m, now_ns()));
+            states.drain(|m| record.on_state(m, now_ns()));
             if id.has_event_from(&tick) {
                 control.refresh();
                 if on_tick(&mut record, &mut control).is_break() {

@@ -256,6 +256,15 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
         (None, Ended::Done) => "duration elapsed".into(),
     };
     let exits = system.stop(Duration::from_secs(5));
+    let logs: Vec<Vec<String>> = system
+        .procs
+        .iter()
+        .map(|p| {
+            let mut lines = p.output();
+            lines.drain(..lines.len().saturating_sub(report::LOG_TAIL));
+            lines
+        })
+        .collect();
     drop(system);
     let left = Census::take(&prefix, &cfg.shm_roots);
     let removed = if cfg.own_prefix {
@@ -284,6 +293,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
         .iter()
         .enumerate()
         .map(|(i, (name, status))| DaemonReport {
+            log: logs[i].clone(),
             name: name.clone(),
             pid: soak.pids[i],
             cpus_allowed: soak.cpus_allowed[i].clone(),
@@ -383,11 +393,18 @@ pub fn verdict(r: &Report, th: &Thresholds) -> Vec<String> {
     out
 }
 
-/// Writes `soak.json` and `latency.svg` into `dir` (created if missing).
+/// Writes `soak.json`, `latency.svg` and each daemon's log (`<name>.log`) into `dir`
+/// (created if missing).
 pub fn write_outputs(r: &Report, dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("create {}", dir.display()))?;
     let json = serde_json::to_string_pretty(r).context("serialise the report")?;
     std::fs::write(dir.join("soak.json"), json + "\n").context("write soak.json")?;
+    for d in &r.daemons {
+        let mut text = d.log.join("\n");
+        text.push('\n');
+        std::fs::write(dir.join(format!("{}.log", d.name)), text)
+            .with_context(|| format!("write {}.log", d.name))?;
+    }
     let end = r.run.elapsed_s.max(1.0);
     let budget = [(0.0, r.run.budget_ms), (end, r.run.budget_ms)];
     crate::plots::plot_series(

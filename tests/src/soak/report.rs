@@ -10,6 +10,9 @@ use super::procfs::UsageFigures;
 use super::shm::Census;
 use super::trips::TripStats;
 
+/// Log lines of each daemon kept in the report (the newest).
+pub const LOG_TAIL: usize = 10_000;
+
 /// The percentiles every histogram is exported at.
 pub const PERCENTILES: [f64; 12] = [
     0.0, 10.0, 25.0, 50.0, 75.0, 90.0, 95.0, 99.0, 99.5, 99.9, 99.99, 100.0,
@@ -159,6 +162,9 @@ pub struct Counts {
 /// One daemon's resources and exit.
 #[derive(Debug, Clone, Serialize)]
 pub struct DaemonReport {
+    /// Its last log lines (at most [`LOG_TAIL`]); all of them go to `DIR/<name>.log`.
+    #[serde(skip)]
+    pub log: Vec<String>,
     /// Binary name.
     pub name: String,
     /// Process id.

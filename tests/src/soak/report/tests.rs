@@ -74,6 +74,7 @@ fn report(latency_ms: &[u64], overruns: u64, growth: i64, shm_growth: i64) -> Re
             trips: TripStats::default(),
         },
         daemons: vec![DaemonReport {
+            log: vec![],
             name: "planner-daemon".into(),
             pid: 1,
             cpus_allowed: "1".into(),
