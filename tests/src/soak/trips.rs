@@ -1,7 +1,9 @@
-//! Keeps the robot driving for the whole soak: when it reaches its goal (or a trip takes too
-//! long) the next goal is where the trip started, so the robot shuttles between the two ends
-//! and the planner never runs out of work. Pure: the caller passes the robot state and the
-//! time, and publishes the goal this returns.
+//! Keeps the robot driving for the whole soak: the two ends are where the robot first was and
+//! its first goal (the scenario's start and goal); when it reaches its goal, or a trip takes
+//! too long, the next goal is the end farther from where it is now. So it shuttles between
+//! start and goal and the planner never runs out of work, and a robot stuck half-way is sent
+//! to an end that is far away (never to where it already is). Pure: the caller passes the
+//! robot state and the time, and publishes the goal this returns.
 
 use ipc_types::{Point2, ROBOT_REACHED, RobotState};
 use serde::Serialize;
@@ -15,8 +17,10 @@ pub const RESEND_AFTER_NS: u64 = 2_000_000_000;
 pub struct Trips {
     /// Longest trip before the robot is sent back anyway (ns).
     timeout_ns: u64,
-    /// Where the current trip started, and when (ns).
-    origin: Option<(Point2, u64)>,
+    /// The two ends: the first position and the first goal.
+    ends: Option<[Point2; 2]>,
+    /// When the current trip started (ns).
+    started_ns: u64,
     /// The goal sent last: its point, seq, and when it was sent (ns); `None` once acknowledged.
     awaiting: Option<(Point2, u64, u64)>,
     /// The current trip has shown a state without REACHED (the simulator may still report
@@ -54,7 +58,8 @@ impl Trips {
     pub fn new(timeout_ns: u64) -> Self {
         Self {
             timeout_ns,
-            origin: None,
+            ends: None,
+            started_ns: 0,
             awaiting: None,
             underway: false,
             stats: TripStats::default(),
@@ -72,15 +77,17 @@ impl Trips {
             return Action::Wait;
         };
         let here = Point2::new(s.truth.x, s.truth.y);
-        let Some((origin, started)) = self.origin else {
-            self.origin = Some((here, now_ns));
+        let Some(ends) = self.ends else {
+            let goal = s.goal().unwrap_or(here);
+            self.ends = Some([here, goal]);
+            self.started_ns = now_ns;
             return Action::Wait;
         };
         if let Some((goal, seq, sent)) = self.awaiting {
             if s.goal_seq == seq && s.goal().is_some_and(|g| g.dist(goal) < 1e-6) {
                 self.awaiting = None;
                 self.underway = false;
-                self.origin = Some((origin, now_ns));
+                self.started_ns = now_ns;
                 return Action::Wait;
             }
             if now_ns.saturating_sub(sent) >= RESEND_AFTER_NS {
@@ -89,7 +96,7 @@ impl Trips {
             }
             return Action::Wait;
         }
-        let took = now_ns.saturating_sub(started);
+        let took = now_ns.saturating_sub(self.started_ns);
         if !s.has(ROBOT_REACHED) {
             self.underway = true;
         }
@@ -101,9 +108,13 @@ impl Trips {
         } else {
             return Action::Wait;
         }
-        // Back to where this trip started; the next trip starts here.
-        self.origin = Some((here, now_ns));
-        Action::Send(origin)
+        self.started_ns = now_ns;
+        let far = if here.dist(ends[0]) >= here.dist(ends[1]) {
+            ends[0]
+        } else {
+            ends[1]
+        };
+        Action::Send(far)
     }
 
     /// The goal `p` went out with sequence number `seq` at `now_ns`.
@@ -118,90 +129,97 @@ mod tests {
     use super::*;
 
     const S: u64 = 1_000_000_000;
+    const A: Point2 = Point2::new(-4.0, -2.0);
+    const B: Point2 = Point2::new(3.0, 1.0);
 
-    /// A state at (x, y); goal seq 1 is (-4, -2), any other (0, 0).
-    fn state(x: f64, y: f64, goal_seq: u64, reached: bool) -> RobotState {
+    /// A state at (x, y) pursuing `goal` with `goal_seq`.
+    fn state(x: f64, y: f64, goal: Point2, goal_seq: u64, reached: bool) -> RobotState {
         let mut s = RobotState {
             goal_seq,
+            goal_x: goal.x,
+            goal_y: goal.y,
             status: if reached { ROBOT_REACHED } else { 0 },
             ..RobotState::default()
         };
-        s.truth.x = x;
-        s.truth.y = y;
-        if goal_seq == 1 {
-            (s.goal_x, s.goal_y) = (-4.0, -2.0);
-        }
+        (s.truth.x, s.truth.y) = (x, y);
         s
     }
 
     #[test]
-    fn shuttles_between_the_two_ends() {
+    fn shuttles_between_start_and_goal() {
         let mut t = Trips::new(100 * S);
         assert_eq!(t.tick(None, 0), Action::Wait);
-        assert_eq!(t.tick(Some(&state(-4.0, -2.0, 0, false)), 0), Action::Wait);
         assert_eq!(
-            t.tick(Some(&state(0.0, 0.0, 0, false)), 5 * S),
+            t.tick(Some(&state(-4.0, -2.0, B, 0, false)), 0),
+            Action::Wait
+        );
+        assert_eq!(
+            t.tick(Some(&state(0.0, 0.0, B, 0, false)), 5 * S),
             Action::Wait
         );
         // Arrived: back to the start.
-        let a = t.tick(Some(&state(3.0, 1.0, 0, true)), 10 * S);
-        assert_eq!(a, Action::Send(Point2::new(-4.0, -2.0)));
-        t.sent(Point2::new(-4.0, -2.0), 1, 10 * S);
+        let a = t.tick(Some(&state(3.0, 1.0, B, 0, true)), 10 * S);
+        assert_eq!(a, Action::Send(A));
+        t.sent(A, 1, 10 * S);
         // Still the old REACHED state: no second goal.
         assert_eq!(
-            t.tick(Some(&state(3.0, 1.0, 0, true)), 11 * S),
+            t.tick(Some(&state(3.0, 1.0, B, 0, true)), 11 * S),
             Action::Wait
         );
         // Taken up, but the simulator still says REACHED for a moment: not a new arrival.
         for _ in 0..2 {
-            let a = t.tick(Some(&state(3.0, 1.0, 1, true)), 11 * S);
+            let a = t.tick(Some(&state(3.0, 1.0, A, 1, true)), 11 * S);
             assert_eq!(a, Action::Wait);
         }
         assert_eq!(
-            t.tick(Some(&state(3.0, 1.0, 1, false)), 11 * S),
+            t.tick(Some(&state(3.0, 1.0, A, 1, false)), 11 * S),
             Action::Wait
         );
-        // Arrived again: back to where the second trip started.
-        let a = t.tick(Some(&state(-4.0, -2.0, 1, true)), 20 * S);
-        assert_eq!(a, Action::Send(Point2::new(3.0, 1.0)));
+        // Arrived again: back to the goal.
+        let a = t.tick(Some(&state(-4.0, -2.0, A, 1, true)), 20 * S);
+        assert_eq!(a, Action::Send(B));
         assert_eq!(t.stats().reached, 2);
         assert!((t.stats().longest_trip_s - 10.0).abs() < 1e-9);
     }
 
     #[test]
-    fn resends_an_ignored_goal_and_abandons_a_slow_trip() {
+    fn a_stuck_robot_goes_to_the_far_end_never_where_it_is() {
         let mut t = Trips::new(30 * S);
-        t.tick(Some(&state(0.0, 0.0, 0, false)), 0);
-        let a = t.tick(Some(&state(1.0, 0.0, 0, false)), 30 * S);
-        assert_eq!(a, Action::Send(Point2::new(0.0, 0.0)));
-        assert_eq!(t.stats().timed_out, 1);
-        t.sent(Point2::new(0.0, 0.0), 7, 30 * S);
-        assert_eq!(
-            t.tick(Some(&state(1.0, 0.0, 0, false)), 31 * S),
-            Action::Wait
-        );
-        let a = t.tick(Some(&state(1.0, 0.0, 0, false)), 32 * S);
-        assert_eq!(a, Action::Send(Point2::new(0.0, 0.0)));
-        assert_eq!(t.stats().resends, 1);
-        t.sent(Point2::new(0.0, 0.0), 8, 32 * S);
-        assert_eq!(
-            t.tick(Some(&state(1.0, 0.0, 8, false)), 33 * S),
-            Action::Wait
-        );
-        assert_eq!(t.stats().goals_sent, 2);
+        t.tick(Some(&state(-4.0, -2.0, B, 0, false)), 0);
+        // Stuck near B for the whole trip: sent to A.
+        let a = t.tick(Some(&state(1.0, 0.5, B, 0, false)), 30 * S);
+        assert_eq!(a, Action::Send(A));
+        t.sent(A, 1, 30 * S);
+        t.tick(Some(&state(1.0, 0.5, A, 1, false)), 31 * S);
+        // Still stuck there after the next timeout: A again, not its own position.
+        let a = t.tick(Some(&state(1.0, 0.5, A, 1, false)), 61 * S);
+        assert_eq!(a, Action::Send(A));
+        assert_eq!(t.stats().timed_out, 2);
+        assert_eq!(t.stats().reached, 0);
     }
 
     #[test]
-    fn only_the_sent_goal_acknowledges() {
+    fn resends_a_goal_until_the_simulator_takes_it_up() {
         let mut t = Trips::new(100 * S);
-        t.tick(Some(&state(0.0, 0.0, 0, false)), 0);
-        t.sent(Point2::new(5.0, 5.0), 1, S);
-        // Seq 1 but another point (-4, -2): not ours, so it is resent after 2 s.
+        t.tick(Some(&state(-4.0, -2.0, B, 0, false)), 0);
+        t.tick(Some(&state(-3.0, -2.0, B, 0, false)), S);
+        let a = t.tick(Some(&state(3.0, 1.0, B, 0, true)), 10 * S);
+        assert_eq!(a, Action::Send(A));
+        t.sent(A, 1, 10 * S);
+        // Seq 1 but another point: not ours; resent 2 s after sending.
         assert_eq!(
-            t.tick(Some(&state(0.0, 0.0, 1, false)), 2 * S),
+            t.tick(Some(&state(3.0, 1.0, B, 1, true)), 11 * S),
             Action::Wait
         );
-        let a = t.tick(Some(&state(0.0, 0.0, 1, false)), 3 * S);
-        assert_eq!(a, Action::Send(Point2::new(5.0, 5.0)));
+        let a = t.tick(Some(&state(3.0, 1.0, B, 0, true)), 12 * S);
+        assert_eq!(a, Action::Send(A));
+        assert_eq!(t.stats().resends, 1);
+        t.sent(A, 2, 12 * S);
+        assert_eq!(
+            t.tick(Some(&state(3.0, 1.0, A, 2, false)), 13 * S),
+            Action::Wait
+        );
+        assert_eq!(t.stats().goals_sent, 2);
+        assert_eq!(t.stats().reached, 1);
     }
 }
