@@ -298,6 +298,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
             pid: soak.pids[i],
             cpus_allowed: soak.cpus_allowed[i].clone(),
             usage: soak.usage[i].figures(warmup),
+            rss_series: soak.usage[i].rss_series(300),
             exit: describe(*status),
             crashed: soak.crash.as_ref().is_some_and(|(c, _)| *c == i),
         })

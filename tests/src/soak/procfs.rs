@@ -130,6 +130,23 @@ impl Usage {
         &self.samples
     }
 
+    /// `[t s, VmRSS kB]` of at most `n` samples, evenly thinned (the newest always kept).
+    pub fn rss_series(&self, n: usize) -> Vec<(f64, u64)> {
+        let step = self.samples.len().div_ceil(n.max(1)).max(1);
+        let mut out: Vec<(f64, u64)> = self
+            .samples
+            .iter()
+            .step_by(step)
+            .map(|s| (s.t_s, s.rss_kb))
+            .collect();
+        if let Some(last) = self.samples.last()
+            && out.last().is_none_or(|o| o.0 < last.t_s)
+        {
+            out.push((last.t_s, last.rss_kb));
+        }
+        out
+    }
+
     /// The newest sample.
     pub fn last(&self) -> Option<&Sample> {
         self.samples.last()
@@ -244,6 +261,13 @@ mod tests {
             u.push(sample(i as f64, 0.0, 1));
         }
         assert!(u.samples().len() <= MAX_SAMPLES);
+        let series = u.rss_series(300);
+        assert!(
+            series.len() <= 301 && series.len() >= 150,
+            "{}",
+            series.len()
+        );
+        assert_eq!(series.last().unwrap().0, (3 * MAX_SAMPLES - 1) as f64);
         assert_eq!(u.samples()[0].t_s, 0.0);
         assert_eq!(u.last().unwrap().t_s, (3 * MAX_SAMPLES - 1) as f64);
         assert!(u.figures(0.0).is_some());

@@ -173,6 +173,8 @@ pub struct DaemonReport {
     pub cpus_allowed: String,
     /// CPU and memory.
     pub usage: Option<UsageFigures>,
+    /// `[t s, VmRSS kB]` over the run (at most 300 evenly thinned samples).
+    pub rss_series: Vec<(f64, u64)>,
     /// How it exited ("exit 0", or how it crashed).
     pub exit: String,
     /// It exited before the soak stopped it.

@@ -79,6 +79,7 @@ fn report(latency_ms: &[u64], overruns: u64, growth: i64, shm_growth: i64) -> Re
             pid: 1,
             cpus_allowed: "1".into(),
             usage: Some(usage(growth)),
+            rss_series: vec![(0.0, 4000)],
             exit: "exit 0".into(),
             crashed: false,
         }],
