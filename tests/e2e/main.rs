@@ -7,5 +7,6 @@ mod bad_input;
 mod bad_messages;
 mod faults;
 mod launch;
+mod soak;
 mod trip;
 mod walled;

@@ -5,5 +5,6 @@ pub mod montecarlo;
 pub mod observer;
 pub mod plots;
 pub mod proc;
+pub mod soak;
 pub mod stats;
 pub mod system;

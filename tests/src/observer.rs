@@ -94,7 +94,11 @@ pub struct Record {
     /// The first state, every state whose status differs from its predecessor's, and the
     /// first state of a restarted simulator (its seq went back).
     pub status_changes: Vec<StatusChange>,
-    /// Publish → receive (ns) of obstacle snapshots.
+    /// Stop events by cause: `[stale, unsafe, no path]` (a stop with several bits counts for
+    /// each; "no path" includes the short wait for the first path to a new goal).
+    pub stops_by_cause: [u64; 3],
+    /// Publish → receive (ns) of obstacle snapshots. The hop histograms leave out messages
+    /// published before observation started (history handed to a late subscriber).
     pub hop_obstacles: Histogram<u64>,
     /// Publish → receive (ns) of paths.
     pub hop_path: Histogram<u64>,
@@ -119,6 +123,7 @@ impl Record {
             reached_stamp_ns: None,
             stop_events: 0,
             status_changes: Vec::new(),
+            stops_by_cause: [0; 3],
             hop_obstacles: hist(),
             hop_path: hist(),
             hop_state: hist(),
@@ -161,9 +166,11 @@ impl Record {
             self.rejected += 1;
             return;
         }
-        let _ = self
-            .hop_obstacles
-            .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        if m.header.stamp_ns >= self.start_ns {
+            let _ = self
+                .hop_obstacles
+                .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        }
         self.snapshots.push(SnapshotSeen {
             seq: m.header.seq,
             stamp_ns: m.header.stamp_ns,
@@ -176,9 +183,11 @@ impl Record {
             self.rejected += 1;
             return;
         }
-        let _ = self
-            .hop_path
-            .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        if m.header.stamp_ns >= self.start_ns {
+            let _ = self
+                .hop_path
+                .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        }
         self.paths.push(PathSeen {
             msg: *m,
             recv_ns: now,
@@ -190,9 +199,11 @@ impl Record {
             self.rejected += 1;
             return;
         }
-        let _ = self
-            .hop_state
-            .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        if m.header.stamp_ns >= self.start_ns {
+            let _ = self
+                .hop_state
+                .record(now.saturating_sub(m.header.stamp_ns).max(1));
+        }
         self.states += 1;
         if self.first_state.is_none() {
             self.first_state = Some(*m);
@@ -211,6 +222,14 @@ impl Record {
             }
             if prev.status & STOPPED_BITS == 0 && m.status & STOPPED_BITS != 0 {
                 self.stop_events += 1;
+                let causes = [
+                    ROBOT_STOPPED_STALE,
+                    ROBOT_STOPPED_UNSAFE,
+                    ROBOT_STOPPED_NO_PATH,
+                ];
+                for (n, bit) in self.stops_by_cause.iter_mut().zip(causes) {
+                    *n += u64::from(m.status & bit != 0);
+                }
             }
         }
         if m.has(ROBOT_REACHED) && self.reached_stamp_ns.is_none() {
@@ -227,7 +246,8 @@ pub struct Control {
 }
 
 impl Control {
-    /// Publishes a new goal (a new trip); returns its sequence number.
+    /// Publishes a new goal (a new trip); returns its sequence number (always >= 1: goal
+    /// seq 0 is the scenario's own goal, which planner and simulator never take from a message).
     pub fn send_goal(&mut self, p: Point2) -> Result<u64> {
         let topic = self
             .goal
@@ -309,10 +329,11 @@ pub fn observe(
         let result = waitset
             .wait_and_process(|id| {
                 interrupted = false;
-                let now = now_ns();
-                obstacles.drain(|m| record.on_snapshot(m, now));
-                paths.drain(|m| record.on_path(m, now));
-                states.drain(|m| record.on_state(m, now));
+                // The clock is read per message: one reading per wake would judge a message
+                // published after it, while the observer was preempted, as from the future.
+                obstacles.drain(|m| record.on_snapshot(m, now_ns()));
+                paths.drain(|m| record.on_path(m, now_ns()));
+                states.drain(|m| record.on_state(m, now_ns()));
                 if id.has_event_from(&tick) {
                     control.refresh();
                     if on_tick(&mut record, &mut control).is_break() {

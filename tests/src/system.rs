@@ -27,6 +27,13 @@ pub struct SystemConfig {
     pub echo: bool,
     /// How long each daemon may take to say "ready".
     pub ready_timeout: Duration,
+    /// Pin daemon `i` (feed, planner, sim) to one CPU (`sched_setaffinity` before exec).
+    pub pin_cpu: [Option<usize>; 3],
+    /// Start the daemons in a process group of their own, so a terminal's Ctrl-C reaches
+    /// only the supervisor (which then stops them), and have each receive SIGTERM when the
+    /// supervisor's spawning thread dies (`PR_SET_PDEATHSIG`), so none outlives a killed
+    /// supervisor.
+    pub detach: bool,
 }
 
 impl SystemConfig {
@@ -41,6 +48,8 @@ impl SystemConfig {
             extra: Default::default(),
             echo: false,
             ready_timeout: Duration::from_secs(20),
+            pin_cpu: [None; 3],
+            detach: false,
         }
     }
 
@@ -65,7 +74,38 @@ impl SystemConfig {
             _ => {}
         }
         cmd.args(&self.extra[index]);
+        if self.detach {
+            std::os::unix::process::CommandExt::process_group(&mut cmd, 0);
+        }
+        pre_exec(&mut cmd, self.pin_cpu[index], self.detach);
         cmd
+    }
+}
+
+/// Installs the child-side set-up: CPU affinity and the parent-death signal.
+fn pre_exec(cmd: &mut Command, cpu: Option<usize>, death_signal: bool) {
+    use std::os::unix::process::CommandExt;
+    if cpu.is_none() && !death_signal {
+        return;
+    }
+    #[allow(unsafe_code)]
+    // SAFETY: the closure runs in the forked child before exec and only makes two raw
+    // syscalls (sched_setaffinity, prctl), both async-signal-safe; it allocates nothing and
+    // touches no lock. The cpu_set_t is a plain bit set on the stack.
+    unsafe {
+        cmd.pre_exec(move || {
+            if let Some(cpu) = cpu {
+                let mut set: libc::cpu_set_t = std::mem::zeroed();
+                libc::CPU_SET(cpu, &mut set);
+                if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+            }
+            if death_signal {
+                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM);
+            }
+            Ok(())
+        });
     }
 }
 
@@ -133,5 +173,61 @@ impl System {
             .iter_mut()
             .map(|p| (p.name().to_string(), p.terminate(timeout)))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pinned_detached_child_runs_on_one_cpu_in_its_own_group() {
+        let mut cmd = Command::new("sh");
+        cmd.args([
+            "-c",
+            "grep Cpus_allowed_list /proc/$$/status; echo $$ $(cut -d' ' -f5 /proc/$$/stat)",
+        ]);
+        std::os::unix::process::CommandExt::process_group(&mut cmd, 0);
+        pre_exec(&mut cmd, Some(0), true);
+        let out = cmd.output().expect("run sh");
+        let text = String::from_utf8_lossy(&out.stdout);
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next().map(|l| l.split_whitespace().last()),
+            Some(Some("0")),
+            "{text}"
+        );
+        let ids: Vec<&str> = lines.next().unwrap_or("").split(' ').collect();
+        assert_eq!(ids.len(), 2, "{text}");
+        assert_eq!(
+            ids[0], ids[1],
+            "pid should lead its own process group: {text}"
+        );
+    }
+
+    #[test]
+    fn commands_carry_the_common_flags() {
+        let mut cfg = SystemConfig::new(PathBuf::from("s.toml"), "ns");
+        cfg.prefix = Some("pfx_".into());
+        cfg.budget_ms = 20.0;
+        cfg.extra[0] = vec!["--period-ms".into(), "50".into()];
+        let args = |i: usize| -> Vec<String> {
+            cfg.command(i)
+                .get_args()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect()
+        };
+        let feed = args(0);
+        assert!(
+            feed.windows(2).any(|w| w == ["--period-ms", "50"]),
+            "{feed:?}"
+        );
+        assert!(feed.windows(2).any(|w| w == ["--iox-prefix", "pfx_"]));
+        let planner = args(1);
+        assert!(
+            planner.windows(2).any(|w| w == ["--budget-ms", "20"]),
+            "{planner:?}"
+        );
+        assert!(!args(2).iter().any(|a| a == "--budget-ms"));
     }
 }
