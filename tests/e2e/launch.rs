@@ -9,6 +9,9 @@ use crate::support::scenario;
 #[test]
 fn launch_json_summary_on_static_scenario() {
     let mut cmd = Command::new(bin("launch"));
+    // Under `cargo test` the daemons are built already; without this, launch would run its
+    // own `cargo build -p ...`, whose feature set differs from the test build's and rebuilds.
+    cmd.env_remove("CARGO");
     cmd.arg("--scenario")
         .arg(scenario("paper-static.toml"))
         .args(["--json", "--timeout-s", "60"])

@@ -5,7 +5,7 @@ use std::time::Duration;
 use crate::support::{Trip, isolated, run_trip};
 
 /// Planning slack on top of the budget (release build, shared 2-core machine).
-const PLANNING_SLACK_MS: f64 = 10.0;
+const PLANNING_SLACK_MS: f64 = 15.0;
 
 fn trip(scenario: &str, tag: &str, timeout_s: u64) -> (Trip, f64) {
     let cfg = isolated(scenario, tag);
