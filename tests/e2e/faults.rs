@@ -413,13 +413,18 @@ fn kill_restart_cycles_leave_no_growing_set_of_shared_memory_files() {
         left.len()
     );
     assert_eq!(run.reason, "done", "counts so far: {counts:?}");
+    // The count jitters by a few entries with the timing of the dead node's cleanup (a
+    // restarted node's files present or not yet); a leak grows it by at least one per cycle.
+    let early = counts[..5].iter().copied().max().unwrap_or(0);
+    let late = counts[counts.len() - 5..]
+        .iter()
+        .copied()
+        .max()
+        .unwrap_or(0);
     assert!(
-        counts[19] <= counts[1],
-        "entries grew from {} (cycle 2) to {} (cycle 20): {counts:?}",
-        counts[1],
-        counts[19]
+        late <= early,
+        "entries grew from at most {early} (cycles 1-5) to {late} (last 5 cycles): {counts:?}"
     );
-    assert!(counts[CYCLES - 1] <= counts[1], "{counts:?}");
     assert_clean_exits(&run);
     // After a clean shutdown only the per-prefix management file may stay.
     let stray: Vec<&String> = left
