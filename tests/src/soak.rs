@@ -384,7 +384,7 @@ pub fn verdict(r: &Report, th: &Thresholds) -> Vec<String> {
         .filter(|d| d.crashed || d.exit != "exit 0")
         .map(|d| {
             if d.crashed {
-                format!("{} crashed ({})", d.name, d.exit)
+                format!("{} exited during the soak ({})", d.name, d.exit)
             } else {
                 format!("{} did not exit 0 on SIGTERM ({})", d.name, d.exit)
             }

@@ -177,7 +177,7 @@ pub struct DaemonReport {
     pub rss_series: Vec<(f64, u64)>,
     /// How it exited ("exit 0", or how it crashed).
     pub exit: String,
-    /// It exited before the soak stopped it.
+    /// It exited before the soak stopped it (a crash, or a signal from outside).
     pub crashed: bool,
 }
 
