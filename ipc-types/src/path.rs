@@ -19,7 +19,7 @@
 //! | 80 | `min_clearance_m` | `double` | smallest clearance to the *inflated* obstacles, m (< 0: penetrates) |
 //! | 88 | `planning_ns`, `budget_ns` | `uint64_t` ×2 | time spent planning / the budget, ns |
 //! | 104 | `evals`, `iterations` | `uint64_t` ×2 | objective evaluations / optimizer iterations |
-//! | 120 | `status` | `uint32_t` | [`PATH_OK`] 0, [`PATH_UNSAFE`] 1, [`PATH_NO_PATH`] 2 |
+//! | 120 | `status` | `uint32_t` | [`PATH_OK`] 0, [`PATH_UNSAFE`] 1, [`PATH_NO_PATH`] 2, [`PATH_STALE`] 3 (re-published last path: no fresh obstacles) |
 //! | 124 | `algorithm` | `uint32_t` | `ALGORITHM_*` code, see [`algorithm_name`] |
 //! | 128 | `count` | `uint32_t` | waypoints in use, ≤ 128 (receivers clamp) |
 //! | 132 | `_pad` | `uint32_t` | 0 |
@@ -45,6 +45,9 @@ pub const PATH_OK: u32 = 0;
 pub const PATH_UNSAFE: u32 = 1;
 /// The goal is unreachable (e.g. enclosed, or start/goal inside an obstacle).
 pub const PATH_NO_PATH: u32 = 2;
+/// The planner has had no fresh obstacle snapshot for its stale age: the last path is
+/// re-published with this status, and must not be followed.
+pub const PATH_STALE: u32 = 3;
 
 /// No optimizer ran (e.g. `PATH_NO_PATH` decided up front).
 pub const ALGORITHM_NONE: u32 = 0;
@@ -207,7 +210,7 @@ impl Message for PlannedPath {
         Header::check_stamp("obstacles_stamp_ns", self.obstacles_stamp_ns, now_ns, tol)?;
         Header::check_stamp("state_stamp_ns", self.state_stamp_ns, now_ns, tol)?;
         message::count_fits("count", self.count, MAX_WAYPOINTS)?;
-        if self.status > PATH_NO_PATH {
+        if self.status > PATH_STALE {
             return Err(MessageError::UnknownCode {
                 field: "status",
                 value: self.status,

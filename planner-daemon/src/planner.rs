@@ -90,6 +90,10 @@ pub struct RefinedOptions {
     pub refine_share: f64,
     /// Penalty weight of the smooth surrogate.
     pub polish_rho: f64,
+    /// Also polish the fitted seed of each exact route (one per homotopy class) and keep the
+    /// best. Buys: robustness when the swarm's best sits in a worse class than the optimum
+    /// (seen in the Monte Carlo study: +8.4 % on one start/goal pair without it).
+    pub polish_routes: bool,
     /// Extra margin (m) added to the obstacles while optimising (not when reporting), so that
     /// a spline that is feasible at its samples also clears the obstacles between samples.
     pub safety_margin: f64,
@@ -105,6 +109,7 @@ impl Default for RefinedOptions {
             local_refine: true,
             refine_share: 0.3,
             polish_rho: 1e3,
+            polish_routes: true,
             safety_margin: 0.005,
         }
     }
@@ -251,10 +256,10 @@ impl Planner {
             world.goal,
             world.obstacles,
             self.cfg.bounds,
-            self.cfg.path.clone(),
+            self.cfg.path,
         )?;
         let problem = if refined && self.cfg.refined.safety_margin > 0.0 {
-            let mut p = self.cfg.path.clone();
+            let mut p = self.cfg.path;
             p.clearance += self.cfg.refined.safety_margin;
             PathProblem::new(world.start, world.goal, world.obstacles, self.cfg.bounds, p)?
         } else {
@@ -271,7 +276,12 @@ impl Planner {
             Ok(None) | Err(_) => None,
         };
 
-        let seeds = self.seeds(world, &problem, &inflated);
+        let previous_best = self
+            .last_population
+            .as_ref()
+            .filter(|_| self.cfg.warm_start)
+            .and_then(|p| p.first().cloned());
+        let (seeds, route_seeds) = self.seeds(world, &problem, &inflated);
         let init = if seeds.is_empty() {
             Init::Uniform
         } else {
@@ -303,31 +313,69 @@ impl Planner {
         let mut evals = outcome.evals;
         let mut convergence = outcome.convergence;
         if local {
-            let cap = refine_evals(budget, &outcome.elapsed, outcome.evals, t0.elapsed());
-            if cap > 0 {
-                let smooth = SmoothCost::new(
-                    &report,
-                    self.cfg.refined.polish_rho,
-                    self.cfg.refined.safety_margin,
-                );
-                let mut zp = z.clone();
-                let mut fp = smooth.cost(&zp);
-                evals += polish(
-                    &smooth,
-                    &mut zp,
-                    &mut fp,
-                    cap,
-                    &mut self.scratch,
-                    &mut self.rng,
-                );
-                if better(&report.evaluate(&zp), &report.evaluate(&z)) {
+            let cap = refine_evals(budget, outcome.evals);
+            let deadline = match budget {
+                Budget::Time(d) => Some(d),
+                _ => None,
+            };
+            let mut starts = vec![z.clone()];
+            if self.cfg.refined.polish_routes {
+                starts.extend(route_seeds);
+            }
+            let smooth = SmoothCost::new(
+                &report,
+                self.cfg.refined.polish_rho,
+                self.cfg.refined.safety_margin,
+            );
+            // Race: every start gets an equal probe from half of the polish budget, then the
+            // best one continues with the rest.
+            let mut best = report.evaluate(&z);
+            let total = starts.len() as u32;
+            let probe_end = deadline.map(|d| {
+                let now = t0.elapsed();
+                now + d.saturating_sub(now) / 2
+            });
+            let mut left = cap;
+            let probe_cap = cap / 2;
+            for (i, mut zp) in starts.into_iter().enumerate() {
+                let parts = total - i as u32;
+                let slice_end = probe_end.map(|end| {
+                    let now = t0.elapsed();
+                    now + end.saturating_sub(now) / parts
+                });
+                let slice = probe_cap.saturating_sub(cap - left) / u64::from(parts);
+                let used = self.polish_slice(&smooth, &mut zp, slice, slice_end, t0);
+                evals += used;
+                left = left.saturating_sub(used);
+                let e = report.evaluate(&zp);
+                if better(&e, &best) {
+                    best = e;
                     z = zp;
                 }
-                convergence.push(ConvergencePoint {
-                    elapsed_ms: t0.elapsed().as_secs_f64() * 1e3,
-                    evals,
-                    best: fz.min(report.cost(&z)),
-                });
+            }
+            let mut zp = z.clone();
+            evals += self.polish_slice(&smooth, &mut zp, left, deadline, t0);
+            let polished = report.evaluate(&zp);
+            if !better(&best, &polished) {
+                best = polished;
+                z = zp;
+            }
+            convergence.push(ConvergencePoint {
+                elapsed_ms: t0.elapsed().as_secs_f64() * 1e3,
+                evals,
+                best: fz.min(best.cost),
+            });
+        }
+
+        // Warm start never does worse: the previous best, judged on this world, stays if it
+        // is cheaper and no less safe (the swarm optimises with the safety margin, so without
+        // this the reported cost could rise by a hair between cycles on an unchanged world).
+        // Cheaper, not merely collision-free: in a moving world an old detour that is clear
+        // but long must not win over a shorter new path (measured: it stalls robots).
+        if let Some(prev) = previous_best {
+            let (old, new) = (report.evaluate(&prev), report.evaluate(&z));
+            if old.cost < new.cost && (old.collision_free || !new.collision_free) {
+                z = prev;
             }
         }
 
@@ -354,16 +402,43 @@ impl Planner {
         })
     }
 
+    /// Polishes `z` on `smooth` with at most `cap` evaluations, until `end` (since `t0`) if
+    /// given; `z` only moves to a better point of the surrogate. Returns the evaluations used.
+    fn polish_slice(
+        &mut self,
+        smooth: &SmoothCost<'_>,
+        z: &mut [f64],
+        cap: u64,
+        end: Option<Duration>,
+        t0: Instant,
+    ) -> u64 {
+        let mut keep_going = || end.is_none_or(|end| t0.elapsed() < end);
+        if cap == 0 || !keep_going() {
+            return 0;
+        }
+        let mut fz = smooth.cost(z);
+        polish(
+            smooth,
+            z,
+            &mut fz,
+            cap,
+            &mut self.scratch,
+            &mut self.rng,
+            &mut keep_going,
+        )
+    }
+
     /// The agents given to the optimizer before the uniform ones: previous best first, then
     /// (refined) the fitted exact routes and the straight line, then the rest of the previous
-    /// population.
+    /// population; and (refined) the fit of each route of the first margin, for the polish.
     fn seeds(
         &mut self,
         world: &World<'_>,
         problem: &PathProblem,
         inflated: &[Disc],
-    ) -> Vec<Vec<f64>> {
+    ) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
         let n = self.cfg.agents;
+        let mut route_seeds = Vec::new();
         let previous = if self.cfg.warm_start {
             self.last_population.take().unwrap_or_default()
         } else {
@@ -384,7 +459,7 @@ impl Planner {
                 } else {
                     1
                 };
-                for &margin in &opts.route_margins {
+                for (m, &margin) in opts.route_margins.iter().enumerate() {
                     let grown: Vec<Disc> = inflated.iter().map(|d| d.inflated(margin)).collect();
                     let routes = if k > 1 {
                         self.exact.alternatives(world.start, world.goal, &grown, k)
@@ -395,8 +470,12 @@ impl Planner {
                     };
                     if let Ok(routes) = routes {
                         for route in routes {
+                            let fitted = problem.fit(&route.resample(problem.params().samples));
+                            if m == 0 {
+                                route_seeds.push(fitted.clone());
+                            }
                             if seeds.len() < n {
-                                seeds.push(problem.fit(&route.resample(problem.params().samples)));
+                                seeds.push(fitted);
                             }
                         }
                     }
@@ -407,7 +486,7 @@ impl Planner {
             }
         }
         seeds.extend(rest.take(n.saturating_sub(seeds.len())));
-        seeds
+        (seeds, route_seeds)
     }
 }
 
@@ -432,29 +511,15 @@ fn split_budget(budget: Budget, share: f64) -> Budget {
     }
 }
 
-/// How many evaluations the local refinement may spend after the swarm used `swarm_evals`
-/// in `swarm_elapsed`, with `spent` of the call's time gone.
-fn refine_evals(
-    budget: Budget,
-    swarm_elapsed: &Duration,
-    swarm_evals: u64,
-    spent: Duration,
-) -> u64 {
-    /// Fixed refinement effort when the budget counts iterations.
-    const ITERATION_BUDGET_REFINE_EVALS: u64 = 2_000;
+/// How many evaluations the polish may spend after the swarm used `swarm_evals`; a time
+/// budget instead stops the polish at the deadline.
+fn refine_evals(budget: Budget, swarm_evals: u64) -> u64 {
+    /// Fixed polish effort when the budget counts iterations.
+    const ITERATION_BUDGET_POLISH_EVALS: u64 = 2_000;
     match budget {
-        Budget::Iterations(_) => ITERATION_BUDGET_REFINE_EVALS,
+        Budget::Iterations(_) => ITERATION_BUDGET_POLISH_EVALS,
         Budget::Evaluations(e) => e.saturating_sub(swarm_evals),
-        Budget::Time(d) => {
-            let left = d.saturating_sub(spent).as_secs_f64();
-            let per_eval = swarm_elapsed.as_secs_f64() / swarm_evals.max(1) as f64;
-            if per_eval <= 0.0 {
-                0
-            } else {
-                // The surrogate costs about twice a swarm evaluation.
-                (left / per_eval * 0.45) as u64
-            }
-        }
+        Budget::Time(_) => u64::MAX,
     }
 }
 

@@ -9,11 +9,15 @@ use crate::support::scenario;
 #[test]
 fn launch_json_summary_on_static_scenario() {
     let mut cmd = Command::new(bin("launch"));
+    // Under `cargo test` the daemons are built already; without this, launch would run its
+    // own `cargo build -p ...`, whose feature set differs from the test build's and rebuilds.
+    cmd.env_remove("CARGO");
     cmd.arg("--scenario")
         .arg(scenario("paper-static.toml"))
         .args(["--json", "--timeout-s", "60"])
         .args(["--namespace", &unique_name("e2e_launch")])
         .args(["--iox-prefix", &unique_name("iox_launch")]);
+    let _machine = crate::support::exclusive();
     let mut p = Proc::spawn("launch", cmd, false).expect("spawn launch");
     let status = p
         .wait_timeout(std::time::Duration::from_secs(90))

@@ -3,6 +3,10 @@
 
 mod support;
 
+mod bad_input;
+mod bad_messages;
+mod faults;
 mod launch;
 mod soak;
 mod trip;
+mod walled;

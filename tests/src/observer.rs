@@ -51,6 +51,29 @@ impl PathSeen {
     }
 }
 
+/// A robot state whose status word differs from the previous state's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StatusChange {
+    /// The state's seq.
+    pub seq: u64,
+    /// The state's stamp (CLOCK_MONOTONIC ns).
+    pub stamp_ns: u64,
+    /// The new status word (`ROBOT_*` bits).
+    pub status: u32,
+}
+
+impl StatusChange {
+    /// True when a `ROBOT_STOPPED_*` bit is set.
+    pub fn stopped(&self) -> bool {
+        self.status & STOPPED_BITS != 0
+    }
+
+    /// True when following the path (neither stopped nor reached).
+    pub fn following(&self) -> bool {
+        self.status & (STOPPED_BITS | ROBOT_REACHED) == 0
+    }
+}
+
 /// Everything observed so far.
 #[derive(Debug)]
 pub struct Record {
@@ -68,6 +91,9 @@ pub struct Record {
     pub reached_stamp_ns: Option<u64>,
     /// Times the robot went from moving to a stopped state (stale, unsafe or no path).
     pub stop_events: u64,
+    /// The first state, every state whose status differs from its predecessor's, and the
+    /// first state of a restarted simulator (its seq went back).
+    pub status_changes: Vec<StatusChange>,
     /// Stop events by cause: `[stale, unsafe, no path]` (a stop with several bits counts for
     /// each; "no path" includes the short wait for the first path to a new goal).
     pub stops_by_cause: [u64; 3],
@@ -96,6 +122,7 @@ impl Record {
             last_state: None,
             reached_stamp_ns: None,
             stop_events: 0,
+            status_changes: Vec::new(),
             stops_by_cause: [0; 3],
             hop_obstacles: hist(),
             hop_path: hist(),
@@ -108,6 +135,18 @@ impl Record {
     /// True once the robot reported REACHED for its current goal.
     pub fn reached(&self) -> bool {
         self.last_state.is_some_and(|s| s.has(ROBOT_REACHED))
+    }
+
+    /// The first status change stamped at or after `t_ns` for which `pred` holds.
+    pub fn change_after(
+        &self,
+        t_ns: u64,
+        pred: impl Fn(&StatusChange) -> bool,
+    ) -> Option<StatusChange> {
+        self.status_changes
+            .iter()
+            .find(|c| c.stamp_ns >= t_ns && pred(c))
+            .copied()
     }
 
     /// Distance from the robot (ground truth) to its goal (m).
@@ -170,6 +209,13 @@ impl Record {
             self.first_state = Some(*m);
         }
         let was = self.last_state;
+        if was.is_none_or(|prev| prev.status != m.status || m.header.seq < prev.header.seq) {
+            self.status_changes.push(StatusChange {
+                seq: m.header.seq,
+                stamp_ns: m.header.stamp_ns,
+                status: m.status,
+            });
+        }
         if let Some(prev) = was {
             if prev.goal_seq != m.goal_seq {
                 self.reached_stamp_ns = None;
@@ -196,6 +242,7 @@ impl Record {
 /// What the tick callback may do besides reading the record.
 pub struct Control {
     goal: Option<Topic<Goal>>,
+    goal_seq: u64,
 }
 
 impl Control {
@@ -204,15 +251,13 @@ impl Control {
     pub fn send_goal(&mut self, p: Point2) -> Result<u64> {
         let topic = self
             .goal
-            .as_mut()
+            .as_ref()
             .context("this observer does not publish goals")?;
-        let mut header = topic.next_header();
-        if header.seq == 0 {
-            header = topic.next_header();
-        }
-        let seq = header.seq;
+        // Goal sequence numbers start at 1: 0 is the scenario's own goal.
+        self.goal_seq += 1;
+        let seq = self.goal_seq;
         topic
-            .send(&Goal::new(header, p))
+            .send(&Goal::new(ipc_types::Header::now(seq), p))
             .map_err(|e| anyhow::anyhow!("send goal: {e}"))?;
         Ok(seq)
     }
@@ -265,6 +310,7 @@ pub fn observe(
         } else {
             None
         },
+        goal_seq: 0,
     };
     let waitset = WaitSetBuilder::new()
         .create::<ipc::Service>()
@@ -274,24 +320,36 @@ pub fn observe(
     let _g3 = waitset.attach_notification(states.listener())?;
     let tick = waitset.attach_interval(cfg.tick)?;
     let mut record = Record::new();
-    let result = waitset
-        .wait_and_process(|id| {
-            // The clock is read per message: one reading per wake would judge a message
-            // published after it, while the observer was preempted, as from the future.
-            obstacles.drain(|m| record.on_snapshot(m, now_ns()));
-            paths.drain(|m| record.on_path(m, now_ns()));
-            states.drain(|m| record.on_state(m, now_ns()));
-            if id.has_event_from(&tick) {
-                control.refresh();
-                if on_tick(&mut record, &mut control).is_break() {
-                    return CallbackProgression::Stop;
+    // epoll_wait also fails with EINTR when the process is stopped and continued (Ctrl-Z,
+    // then `fg`), which iceoryx2 reports as `Interrupt`: wait again. A real SIGINT/SIGTERM is
+    // still pending then, and the next call returns TerminationRequest at once, before any
+    // callback: that is reported as the interrupt it was.
+    let mut interrupted = false;
+    let result = loop {
+        let result = waitset
+            .wait_and_process(|id| {
+                interrupted = false;
+                // The clock is read per message: one reading per wake would judge a message
+                // published after it, while the observer was preempted, as from the future.
+                obstacles.drain(|m| record.on_snapshot(m, now_ns()));
+                paths.drain(|m| record.on_path(m, now_ns()));
+                states.drain(|m| record.on_state(m, now_ns()));
+                if id.has_event_from(&tick) {
+                    control.refresh();
+                    if on_tick(&mut record, &mut control).is_break() {
+                        return CallbackProgression::Stop;
+                    }
                 }
-            }
-            CallbackProgression::Continue
-        })
-        .context("wait for messages")?;
+                CallbackProgression::Continue
+            })
+            .context("wait for messages")?;
+        match result {
+            WaitSetRunResult::Interrupt => interrupted = true,
+            other => break other,
+        }
+    };
     let ended = match result {
-        WaitSetRunResult::Interrupt => Ended::Interrupted,
+        WaitSetRunResult::TerminationRequest if interrupted => Ended::Interrupted,
         WaitSetRunResult::TerminationRequest => Ended::Terminated,
         _ => Ended::Done,
     };
