@@ -54,6 +54,15 @@ impl MovingFor {
     }
 }
 
+/// The stamp of the last path published before `t_ns`.
+fn last_path_before(rec: &Record, t_ns: u64) -> Option<u64> {
+    rec.paths
+        .iter()
+        .map(|p| p.msg.header.stamp_ns)
+        .filter(|&s| s < t_ns)
+        .max()
+}
+
 /// Sends SIGKILL to daemon `i` and reaps it; `Err` when it did not die by that signal.
 fn kill_9(system: &mut System, i: usize) -> Result<u64, String> {
     let kill_ns = now_ns();
@@ -100,6 +109,8 @@ struct Kill {
     daemon: usize,
     /// SIGKILL → first stopped robot state (feed and planner kills).
     stop_s: Option<f64>,
+    /// Age of the last path published before the kill, at that stopped state.
+    path_age_s: Option<f64>,
     /// Paths published while the simulator was down (simulator kill).
     paths_while_down: usize,
     /// Restart → "ready".
@@ -146,6 +157,7 @@ impl KillStep {
                 let mut kill = Kill {
                     daemon: target,
                     stop_s: None,
+                    path_age_s: None,
                     paths_while_down: 0,
                     ready_s: 0.0,
                     rejoin_s: 0.0,
@@ -170,6 +182,8 @@ impl KillStep {
                         return fail(format!("stopped with status {:#x}, not STALE", stop.status));
                     }
                     kill.stop_s = Some(secs(kill_ns, stop.stamp_ns));
+                    kill.path_age_s =
+                        last_path_before(rec, kill_ns).map(|stamp| secs(stamp, stop.stamp_ns));
                 }
                 let spawn_ns = now_ns();
                 if let Err(e) = system.spawn(target) {
@@ -214,11 +228,12 @@ fn kill_9_of_each_daemon_stops_the_robot_and_the_restarted_daemon_rejoins() {
     });
     for k in &kills {
         println!(
-            "FIGURE kill-9 {}: robot stopped {} s after the kill; {} paths published while \
-             down; restarted daemon ready in {:.3} s; robot following again {:.3} s after the \
-             restart",
+            "FIGURE kill-9 {}: robot stopped {} s after the kill (last path {} s old); {} paths \
+             published while down; restarted daemon ready in {:.3} s; robot following again \
+             {:.3} s after the restart",
             NAMES[k.daemon],
             k.stop_s.map_or("-".into(), |s| format!("{s:.3}")),
+            k.path_age_s.map_or("-".into(), |s| format!("{s:.3}")),
             k.paths_while_down,
             k.ready_s,
             k.rejoin_s
@@ -227,6 +242,13 @@ fn kill_9_of_each_daemon_stops_the_robot_and_the_restarted_daemon_rejoins() {
     assert_eq!(run.reason, "reached", "kills so far: {kills:?}");
     assert_eq!(kills.len(), 3);
     for k in &kills {
+        if let Some(age_s) = k.path_age_s {
+            assert!(
+                age_s <= STALE_AGE_S + STOP_SLACK_S,
+                "{}: the robot stopped on a path {age_s:.3} s old",
+                NAMES[k.daemon]
+            );
+        }
         if let Some(stop_s) = k.stop_s {
             assert!(
                 stop_s <= STALE_AGE_S + STOP_SLACK_S,
@@ -298,6 +320,18 @@ fn paused_feed_marks_the_path_stale_stops_the_robot_and_both_recover() {
                     "SIGSTOP → robot stopped (STALE)",
                     secs(stop_ns, stop.stamp_ns),
                 ));
+                let last_ok = rec
+                    .paths
+                    .iter()
+                    .filter(|p| p.msg.status == PATH_OK && p.msg.header.stamp_ns < stop.stamp_ns)
+                    .map(|p| p.msg.header.stamp_ns)
+                    .max();
+                if let Some(t) = last_ok {
+                    figures.push((
+                        "age of the last PATH_OK path at the stop",
+                        secs(t, stop.stamp_ns),
+                    ));
+                }
                 let cont_ns = now_ns();
                 system.procs[FEED].signal(libc::SIGCONT);
                 step = PauseStep::Resumed { stop_ns, cont_ns };
