@@ -462,3 +462,53 @@ fn kill_restart_cycles_leave_no_growing_set_of_shared_memory_files() {
         .collect();
     assert!(stray.is_empty(), "left behind: {stray:?}");
 }
+
+/// True while `pid` exists and is not a zombie.
+fn running(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .ok()
+        .and_then(|s| {
+            s.rfind(')')
+                .map(|i| s[i + 1..].trim_start().starts_with('Z'))
+        })
+        .is_some_and(|zombie| !zombie)
+}
+
+#[test]
+fn killed_launch_leaves_no_daemons_behind() {
+    let mut cmd = std::process::Command::new(harness::proc::bin("launch"));
+    cmd.arg("--scenario")
+        .arg(crate::support::scenario("paper-static.toml"))
+        .args(["--verbose", "--timeout-s", "60"])
+        .args(["--namespace", &unique_name("e2e_orphans")])
+        .args(["--iox-prefix", &unique_name("iox_orphans")]);
+    let _machine = crate::support::exclusive();
+    let launch = harness::proc::Proc::spawn("launch", cmd, false).expect("spawn launch");
+    let ready = launch.wait_for_lines(|l| l.contains("ready"), 3, Duration::from_secs(30));
+    assert_eq!(ready, 3, "the daemons did not start: {:?}", launch.output());
+    let pid = launch.pid();
+    let children: Vec<u32> = std::fs::read_to_string(format!("/proc/{pid}/task/{pid}/children"))
+        .expect("the children of launch")
+        .split_whitespace()
+        .filter_map(|c| c.parse().ok())
+        .collect();
+    assert_eq!(children.len(), 3, "{children:?}");
+    let kill_ns = now_ns();
+    launch.signal(libc::SIGKILL);
+    let deadline = Instant::now() + Duration::from_secs(5);
+    while children.iter().any(|&c| running(c)) && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let left: Vec<u32> = children.iter().copied().filter(|&c| running(c)).collect();
+    for &c in &left {
+        harness::proc::signal_pid(c, libc::SIGKILL); // do not leave them behind either way
+    }
+    println!(
+        "FIGURE kill -9 launch: its 3 daemons gone {:.3} s later",
+        secs(kill_ns, now_ns())
+    );
+    assert!(
+        left.is_empty(),
+        "daemons still running after launch died: {left:?}"
+    );
+}

@@ -78,10 +78,13 @@ pub struct Proc {
 
 impl Proc {
     /// Spawns `cmd` with stdout and stderr captured (and echoed to our stderr when `echo`).
+    /// The child gets SIGTERM when the thread that spawned it dies, even by SIGKILL, so a
+    /// killed `launch` leaves no daemons behind.
     pub fn spawn(name: &str, mut cmd: Command, echo: bool) -> std::io::Result<Proc> {
         cmd.stdin(Stdio::null())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped());
+        terminate_with_parent(&mut cmd);
         let mut child = cmd.spawn()?;
         let lines = Arc::new(Lines::default());
         let out = child
@@ -222,6 +225,27 @@ impl Proc {
 impl Drop for Proc {
     fn drop(&mut self) {
         self.terminate(Duration::from_secs(3));
+    }
+}
+
+/// Asks the kernel to send SIGTERM to the child when its parent thread dies.
+fn terminate_with_parent(cmd: &mut Command) {
+    use std::os::unix::process::CommandExt;
+    let parent = std::process::id();
+    #[allow(unsafe_code)]
+    // SAFETY: the closure runs in the forked child before exec and calls only prctl(2) and
+    // getppid(2), which are async-signal-safe; it allocates nothing.
+    unsafe {
+        cmd.pre_exec(move || {
+            if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            // The parent died before prctl: no signal will come, so do not start at all.
+            if u32::try_from(libc::getppid()).ok() != Some(parent) {
+                return Err(std::io::Error::from_raw_os_error(libc::ESRCH));
+            }
+            Ok(())
+        });
     }
 }
 
