@@ -73,7 +73,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let result = waitset
             .wait_and_process(|id| {
                 if id.has_event_from(&path_wake) {
-                    driver.take_path(&ports, now_ns());
+                    driver.take_path(&ports);
                 }
                 if id.has_event_from(&tick) {
                     driver.tick(&ports);
@@ -175,10 +175,10 @@ impl Driver {
 
     /// One sampling step: take new goal/obstacles/path, step, log transitions, publish.
     fn tick(&mut self, ports: &Ports) {
+        self.take_goal(ports);
+        self.take_obstacles(ports);
+        self.take_path(ports);
         let now = now_ns();
-        self.take_goal(ports, now);
-        self.take_obstacles(ports, now);
-        self.take_path(ports, now);
         let before = self.sim.motion();
         let state = self.sim.step(now, self.dt_s);
         self.log_changes(before, &state, now);
@@ -213,10 +213,12 @@ impl Driver {
         }
     }
 
-    fn take_path(&mut self, ports: &Ports, now: u64) {
+    /// Each `take_*` validates against the clock read after the drain: a message published
+    /// between an earlier reading and the drain would look stamped in the future.
+    fn take_path(&mut self, ports: &Ports) {
         let checks = &mut self.checks;
         let Some(path) =
-            (ports.paths.drain_latest()).and_then(|m| checks.admit(Source::Path, m, now))
+            (ports.paths.drain_latest()).and_then(|m| checks.admit(Source::Path, m, now_ns()))
         else {
             return;
         };
@@ -226,10 +228,10 @@ impl Driver {
         }
     }
 
-    fn take_goal(&mut self, ports: &Ports, now: u64) {
+    fn take_goal(&mut self, ports: &Ports) {
         let checks = &mut self.checks;
         let Some(goal) =
-            (ports.goals.drain_latest()).and_then(|m| checks.admit(Source::Goal, m, now))
+            (ports.goals.drain_latest()).and_then(|m| checks.admit(Source::Goal, m, now_ns()))
         else {
             return;
         };
@@ -242,10 +244,10 @@ impl Driver {
         }
     }
 
-    fn take_obstacles(&mut self, ports: &Ports, now: u64) {
+    fn take_obstacles(&mut self, ports: &Ports) {
         let checks = &mut self.checks;
-        if let Some(snapshot) =
-            (ports.obstacles.drain_latest()).and_then(|m| checks.admit(Source::Obstacles, m, now))
+        if let Some(snapshot) = (ports.obstacles.drain_latest())
+            .and_then(|m| checks.admit(Source::Obstacles, m, now_ns()))
         {
             self.sim.set_obstacles(snapshot.discs());
         }

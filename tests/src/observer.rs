@@ -309,10 +309,11 @@ pub fn observe(
         let result = waitset
             .wait_and_process(|id| {
                 interrupted = false;
-                let now = now_ns();
-                obstacles.drain(|m| record.on_snapshot(m, now));
-                paths.drain(|m| record.on_path(m, now));
-                states.drain(|m| record.on_state(m, now));
+                // The clock is read per message, after it was received: read once before
+                // the drain, a message published meanwhile would look stamped in the future.
+                obstacles.drain(|m| record.on_snapshot(m, now_ns()));
+                paths.drain(|m| record.on_path(m, now_ns()));
+                states.drain(|m| record.on_state(m, now_ns()));
                 if id.has_event_from(&tick) {
                     control.refresh();
                     if on_tick(&mut record, &mut control).is_break() {
