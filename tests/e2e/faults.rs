@@ -481,7 +481,10 @@ fn killed_launch_leaves_no_daemons_behind() {
         .arg(crate::support::scenario("paper-static.toml"))
         .args(["--verbose", "--timeout-s", "60"])
         .args(["--namespace", &unique_name("e2e_orphans")])
-        .args(["--iox-prefix", &unique_name("iox_orphans")]);
+        .args(["--iox-prefix", &unique_name("iox_orphans")])
+        // Under cargo, `launch` first rebuilds the daemons, which may take longer than the
+        // start-up bound below; their age does not matter here.
+        .env_remove("CARGO");
     let _machine = crate::support::exclusive();
     let launch = harness::proc::Proc::spawn("launch", cmd, false).expect("spawn launch");
     let ready = launch.wait_for_lines(|l| l.contains("ready"), 3, Duration::from_secs(30));
