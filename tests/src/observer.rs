@@ -329,8 +329,8 @@ pub fn observe(
         let result = waitset
             .wait_and_process(|id| {
                 interrupted = false;
-                // The clock is read per message: one reading per wake would judge a message
-                // published after it, while the observer was preempted, as from the future.
+                // The clock is read per message, after it was received: read once before
+                // the drain, a message published meanwhile would look stamped in the future.
                 obstacles.drain(|m| record.on_snapshot(m, now_ns()));
                 paths.drain(|m| record.on_path(m, now_ns()));
                 states.drain(|m| record.on_state(m, now_ns()));
