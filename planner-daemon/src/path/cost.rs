@@ -1,26 +1,27 @@
 //! The fast cost kernel: polyline length and obstacle violation of one decision vector,
 //! without allocation.
 //!
-//! The M samples are cut into [`LANES`] consecutive portions of `P` samples each, sharing
-//! their end samples (portion q is samples `q (P - 1) ..= q (P - 1) + P - 1`, clamped to the
-//! last one), and processed side by side: row r holds sample r of every portion, so one
-//! SIMD lane follows one portion. Every segment is then the difference of two consecutive
-//! rows in the same lane: no shuffles, and every load matches an earlier aligned store.
-//! Rows come in blocks of [`ROWS`]; a block's slots are `base + sum_j w_j z_j` with the
-//! weights of the fixed end knots folded into the base.
+//! The M samples are laid out in blocks of [`SLOTS`] consecutive samples; inside a block,
+//! [`LANES`] runs of [`ROWS`] consecutive samples are processed side by side: slot
+//! `r * LANES + q` (row r of lane q) of block b is sample `b SLOTS + q ROWS + r`, so one SIMD
+//! lane follows one run. Every segment inside a run is the difference of two consecutive
+//! rows in the same lane (no shuffles, every load matches an earlier aligned store); only
+//! the first row's predecessors come from the neighbouring run. One block is one short piece
+//! of the curve, so an obstacle touches as few blocks as possible. The last block is padded
+//! by repeating the last sample (segments of length 0). A block's slots are
+//! `base + sum_j w_j z_j` with the weights of the fixed end knots folded into the base.
 //!
 //! Violation: per block and lane, a disc is skipped when the closest point of the lane's
 //! bounding box is not strictly inside it (rounding is monotone, so then no sample is);
 //! otherwise the squared distances are compared, and a square root is taken only for the
-//! samples inside. A sample shared by two portions, or repeated as padding, is counted once
-//! (`owned` weights).
+//! blocks with a sample inside. Padding slots are not counted (`owned` weights).
 
 use ipc_types::{Disc, Point2};
 
 /// Portions of the path processed side by side (one per `f64` lane of an SSE2 register).
 const LANES: usize = 2;
 /// Rows per block.
-const ROWS: usize = 6;
+const ROWS: usize = 5;
 /// Slots per block.
 const SLOTS: usize = ROWS * LANES;
 
@@ -70,19 +71,17 @@ impl Blocks {
     pub(crate) fn new(w: &[f64], handles: usize, start: Point2, goal: Point2) -> Self {
         let knots = handles + 2;
         let samples = w.len() / knots;
-        let rows = (samples - 1).div_ceil(LANES) + 1;
-        let blocks = rows.div_ceil(ROWS);
+        let blocks = samples.div_ceil(SLOTS);
         let mut arrays = vec![Aligned([0.0; SLOTS]); blocks * knots];
         let mut owned = vec![Aligned([0.0; SLOTS]); blocks];
         for (b, blk) in arrays.chunks_exact_mut(knots).enumerate() {
             for slot in 0..SLOTS {
-                let (r, q) = (b * ROWS + slot / LANES, slot % LANES);
-                // Rows past the end repeat the portion's last sample.
-                let s = (q * (rows - 1) + r.min(rows - 1)).min(samples - 1);
-                let shared_end = r >= rows - 1 && q < LANES - 1;
-                if r < rows && !shared_end && q * (rows - 1) + r < samples {
+                let i = sample_of(b, slot);
+                if i < samples {
                     owned[b].0[slot] = 1.0;
                 }
+                // Slots past the end repeat the last sample.
+                let s = i.min(samples - 1);
                 let row = &w[s * knots..(s + 1) * knots];
                 blk[0].0[slot] = row[0] * start.x + row[knots - 1] * goal.x;
                 blk[1].0[slot] = row[0] * start.y + row[knots - 1] * goal.y;
@@ -121,17 +120,19 @@ impl Blocks {
         let stride = self.handles + 2;
         let mut len_acc = [0.0; LANES];
         let mut viol = 0.0;
-        let mut carry: Option<([f64; LANES], [f64; LANES])> = None;
+        // The sample before the block (the previous block's last one).
+        let mut carry: Option<(f64, f64)> = None;
         for (blk, owned) in self.arrays.chunks_exact(stride).zip(&self.owned) {
             let xs = weighted_sum::<N>(&blk[0], &blk[2..], zx);
             let ys = weighted_sum::<N>(&blk[1], &blk[2..], zy);
-            // The first row has no predecessor: its segments have length 0.
-            let (px, py) = carry.unwrap_or((first_row(&xs), first_row(&ys)));
+            // The first sample has no predecessor: its segment has length 0.
+            let (cx, cy) = carry.unwrap_or((xs[0], ys[0]));
+            let (px, py) = (run_predecessors(&xs, cx), run_predecessors(&ys, cy));
             let seg = row_lengths(&xs, &ys, px, py);
             for q in 0..LANES {
                 len_acc[q] += seg[q];
             }
-            carry = Some((last_row(&xs), last_row(&ys)));
+            carry = Some((xs[SLOTS - 1], ys[SLOTS - 1]));
             if !obstacles.is_empty() {
                 viol += block_violation(&xs, &ys, owned, obstacles);
             }
@@ -176,8 +177,23 @@ fn first_row(v: &Slots) -> [f64; LANES] {
     core::array::from_fn(|q| v[q])
 }
 
-fn last_row(v: &Slots) -> [f64; LANES] {
-    core::array::from_fn(|q| v[SLOTS - LANES + q])
+/// Slot `slot` of block `b` holds this sample (before clamping to the last one).
+fn sample_of(b: usize, slot: usize) -> usize {
+    let (r, q) = (slot / LANES, slot % LANES);
+    b * SLOTS + q * ROWS + r
+}
+
+/// Per lane, the sample before the run: the last row of the lane before, `carry` (the
+/// sample before the block) for lane 0.
+#[inline(always)]
+fn run_predecessors(v: &Slots, carry: f64) -> [f64; LANES] {
+    core::array::from_fn(|q| {
+        if q == 0 {
+            carry
+        } else {
+            v[SLOTS - LANES + q - 1]
+        }
+    })
 }
 
 /// Per lane, the summed lengths of the segments ending at the block's rows, the first one
@@ -225,7 +241,7 @@ fn block_violation(xs: &Slots, ys: &Slots, owned: &Aligned, obstacles: &[Inflate
 #[inline(never)]
 fn disc_violation(xs: &Slots, ys: &Slots, owned: &Aligned, o: &Inflated) -> f64 {
     let d2 = squared_distances(xs, ys, o.x, o.y);
-    if min_of(&d2) >= o.r2 {
+    if !any_below(&d2, o.r2) {
         return 0.0;
     }
     let inv_r = o.inv_r;
@@ -248,18 +264,10 @@ fn squared_distances(xs: &Slots, ys: &Slots, cx: f64, cy: f64) -> Slots {
     })
 }
 
-/// Smallest entry (NaN entries are ignored).
+/// True when an entry is below `bound` (branch-free: compares, then one test).
 #[inline(always)]
-fn min_of(v: &Slots) -> f64 {
-    let mut lo = first_row(v);
-    for r in 1..ROWS {
-        for q in 0..LANES {
-            let e = v[r * LANES + q];
-            lo[q] = if e < lo[q] { e } else { lo[q] };
-        }
-    }
-    lo.into_iter()
-        .fold(f64::INFINITY, |m, e| if e < m { e } else { m })
+fn any_below(v: &Slots, bound: f64) -> bool {
+    v.iter().fold(0u8, |any, &e| any | u8::from(e < bound)) != 0
 }
 
 /// Per lane, the smallest and largest entry over the rows (NaN entries are ignored).
