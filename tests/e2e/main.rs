@@ -6,6 +6,7 @@ mod support;
 mod bad_input;
 mod bad_messages;
 mod faults;
+mod hop;
 mod launch;
 mod soak;
 mod trip;

@@ -1,5 +1,6 @@
 //! System harness shared by the end-to-end tests and the launch/soak/montecarlo tools.
 
+pub mod hop;
 pub mod launch;
 pub mod montecarlo;
 pub mod observer;
