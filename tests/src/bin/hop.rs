@@ -20,7 +20,7 @@ use harness::hop::{self, HopConfig, MessageKind, WaitMode};
 #[derive(Debug, Parser)]
 #[command(name = "hop", version)]
 struct Args {
-    /// Message type sent (state 136 B, obstacles 1568 B, path 2176 B: the size is in the output).
+    /// Message type sent (state 136 B, obstacles 1568 B, path 2184 B, the largest).
     #[arg(long, value_enum, default_value_t = MessageKind::State)]
     message: MessageKind,
     /// How both processes wait: WaitSet sleep (the daemons' way), busy spin, or both in turn.
