@@ -285,6 +285,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
         max_step: cfg.max_step,
         seed: cfg.system.seed,
         pin_planner: cfg.system.pin_cpu[1],
+        pin_others: cfg.system.pin_cpu[2],
         cpus: std::thread::available_parallelism().map_or(0, usize::from),
         loadavg_1m: (loadavg_start, loadavg_1m()),
     };

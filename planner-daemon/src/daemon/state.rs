@@ -1,7 +1,8 @@
 //! What the planner daemon knows and decides, without IPC, logging or the clock: the last good
 //! snapshot, robot state and goal (every received message validated and sequence-checked),
 //! whether to plan now (not while the robot reports the current goal reached, not during an
-//! obstacle outage), the planning call itself, and the facts the daemon logs (reject counts,
+//! obstacle outage), the planning call itself (on the budget less a [`DeadlineGuard`] learnt
+//! from recent overshoots), and the facts the daemon logs (reject counts,
 //! unsafe streaks, planning-time summaries).
 
 use std::time::Duration;
@@ -12,6 +13,7 @@ use ipc_types::{
 };
 
 use crate::ipc::{self, Provenance, Timing};
+pub use guard::DeadlineGuard;
 use crate::optim::Budget;
 use crate::planner::{Plan, PlanError, Planner, World};
 
@@ -177,6 +179,9 @@ pub struct Cycle {
 pub struct Replanner {
     planner: Planner,
     budget: Duration,
+    guard: DeadlineGuard,
+    /// The budget given to the planner in the last [`Replanner::plan`].
+    inner: Duration,
     start: Point2,
     goal: GoalTarget,
     snapshot: Option<(Header, Vec<Disc>)>,
@@ -196,6 +201,8 @@ impl Replanner {
         Self {
             planner,
             budget,
+            guard: DeadlineGuard::new(budget),
+            inner: budget,
             start,
             goal: GoalTarget {
                 seq: 0,
@@ -342,7 +349,8 @@ impl Replanner {
             state: self.state.map(|s| s.header),
             goal_seq: self.goal.seq,
         };
-        let result = self.planner.plan(&world, Budget::Time(self.budget));
+        self.inner = self.guard.inner_budget();
+        let result = self.planner.plan(&world, Budget::Time(self.inner));
         Some(Attempt {
             result,
             start,
@@ -354,6 +362,7 @@ impl Replanner {
     /// Turns `attempt`, which took `planning`, into the message to publish under `header`,
     /// and remembers it as the last path.
     pub fn finish(&mut self, attempt: &Attempt, planning: Duration, header: Header) -> Cycle {
+        self.guard.record(self.inner, planning);
         let timing = Timing {
             planning_ns: u64::try_from(planning.as_nanos()).unwrap_or(u64::MAX),
             budget_ns: u64::try_from(self.budget.as_nanos()).unwrap_or(u64::MAX),
@@ -399,5 +408,6 @@ impl Replanner {
     }
 }
 
+mod guard;
 #[cfg(test)]
 mod tests;

@@ -66,6 +66,10 @@ struct Args {
     /// Run the planner pinned to this CPU (sched_setaffinity before exec, like taskset -c).
     #[arg(long)]
     pin_planner: Option<usize>,
+    /// Run the feed, the simulator and this monitor pinned to this CPU (with
+    /// `--pin-planner`: the planner alone on its core, so nothing waits for its time slice).
+    #[arg(long)]
+    pin_others: Option<usize>,
     /// Seed of the obstacle motion, the extra obstacles and the planner.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -130,13 +134,15 @@ fn main() -> ExitCode {
         ));
     }
     let cpus = std::thread::available_parallelism().map_or(1, usize::from);
-    if let Some(cpu) = args.pin_planner
-        && cpu >= cpus
-    {
-        return bad_flag(format!(
-            "--pin-planner {cpu}: this machine has CPUs 0..{}",
-            cpus - 1
-        ));
+    for (flag, cpu) in [
+        ("--pin-planner", args.pin_planner),
+        ("--pin-others", args.pin_others),
+    ] {
+        if let Some(cpu) = cpu
+            && cpu >= cpus
+        {
+            return bad_flag(format!("{flag} {cpu}: this machine has CPUs 0..{}", cpus - 1));
+        }
     }
     refresh_daemons();
     let path = path.canonicalize().unwrap_or(path);
@@ -156,6 +162,14 @@ fn main() -> ExitCode {
     system.echo = args.verbose;
     system.detach = true;
     system.pin_cpu[1] = args.pin_planner;
+    if let Some(cpu) = args.pin_others {
+        system.pin_cpu[0] = Some(cpu);
+        system.pin_cpu[2] = Some(cpu);
+        if let Err(e) = harness::hop::pin_to_cpu(cpu) {
+            eprintln!("soak: cannot pin the monitor to CPU {cpu}: {e}");
+            return ExitCode::from(1);
+        }
+    }
     if let Some(p) = args.period_ms {
         // The feed publishes at this period; the simulator's path age limit follows it.
         for i in [0, 2] {

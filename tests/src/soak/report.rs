@@ -100,6 +100,8 @@ pub struct RunInfo {
     pub seed: u64,
     /// CPU the planner was pinned to.
     pub pin_planner: Option<usize>,
+    /// CPU the feed, the simulator and the monitor were pinned to.
+    pub pin_others: Option<usize>,
     /// Online CPUs of the machine.
     pub cpus: usize,
     /// Load average (1 min) at the start and at the end.
@@ -340,6 +342,9 @@ pub fn table(r: &Report) -> String {
         run.obstacles,
         run.pin_planner
             .map_or(String::new(), |c| format!(", planner pinned to CPU {c}"))
+            + &run
+                .pin_others
+                .map_or(String::new(), |c| format!(", others pinned to CPU {c}"))
     );
     let _ = writeln!(
         s,

@@ -36,6 +36,7 @@ fn report(latency_ms: &[u64], overruns: u64, growth: i64, shm_growth: i64) -> Re
             max_step: None,
             seed: 0,
             pin_planner: Some(1),
+            pin_others: None,
             cpus: 2,
             loadavg_1m: (1.0, 1.0),
         },
