@@ -58,7 +58,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     };
     let planner = Planner::new(args.planner_config(&scenario), args.seed)?;
-    let replanner = Replanner::new(planner, args.budget(), scenario.start, scenario.goal);
+    let replanner = Replanner::new(planner, args.budget(), scenario.start, scenario.goal)
+        .with_motion_periods(args.motion_periods);
     let stale_after = args.stale_after(&scenario);
 
     let config = iceoryx_config(args.iox_prefix.as_deref())?;
@@ -97,6 +98,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         variant = %args.variant,
         budget_ms = args.budget_ms,
         clearance_m = args.clearance,
+        motion_periods = args.motion_periods,
         stale_ms = stale_after.as_millis() as u64,
         "ready"
     );

@@ -247,6 +247,20 @@ impl Planner {
         self.last_population = None;
     }
 
+    /// The exact shortest path's length on `world` with the obstacles inflated by the
+    /// configured clearance (`None`: no path, or the start or goal is inside one).
+    pub fn exact_length(&mut self, world: &World<'_>) -> Option<f64> {
+        let inflated: Vec<Disc> = world
+            .obstacles
+            .iter()
+            .map(|d| d.inflated(self.cfg.path.clearance))
+            .collect();
+        match self.exact.solve(world.start, world.goal, &inflated) {
+            Ok(Some(sp)) => Some(sp.length),
+            Ok(None) | Err(_) => None,
+        }
+    }
+
     /// Plan one path on `world` within `budget`.
     pub fn plan(&mut self, world: &World<'_>, budget: Budget) -> Result<Plan, PlanError> {
         let t0 = Instant::now();

@@ -56,6 +56,11 @@ pub struct Args {
     /// Obstacle inflation (m, >= 0): robot radius plus margin.
     #[arg(long, default_value_t = 0.3, value_parser = parse_clearance, allow_hyphen_values = true)]
     pub clearance: f64,
+    /// Grow each obstacle by this many times its largest step between snapshots over the
+    /// last 10 (at most 0.5 m), so a path still clears an obstacle that moves before the next
+    /// path replaces it (0 to 10; 0: off).
+    #[arg(long, default_value_t = 1.5, value_parser = parse_motion_periods, allow_hyphen_values = true)]
+    pub motion_periods: f64,
     /// Obstacle periods without a snapshot before the last path is declared stale (>= 1).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..))]
     pub stale_periods: u32,
@@ -127,6 +132,13 @@ fn parse_budget(s: &str) -> Result<f64, String> {
     }
 }
 
+fn parse_motion_periods(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if (0.0..=10.0).contains(&v) => Ok(v),
+        _ => Err(format!("'{s}' is not a number of periods in 0..=10")),
+    }
+}
+
 fn parse_clearance(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(m) if m.is_finite() && m >= 0.0 => Ok(m),
@@ -152,15 +164,22 @@ mod tests {
         );
         assert_eq!((sut.agents, sut.handles, sut.seed), (100, 3, 0));
         assert_eq!(
-            (sut.budget_ms, sut.clearance, sut.stale_periods),
-            (50.0, 0.3, 3)
+            (
+                sut.budget_ms,
+                sut.clearance,
+                sut.stale_periods,
+                sut.motion_periods
+            ),
+            (50.0, 0.3, 3, 1.5)
         );
         assert_eq!(sut.budget(), Duration::from_millis(50));
     }
 
     #[test]
     fn out_of_range_values_are_rejected_naming_the_flag() {
-        let cases: [&[&str]; 10] = [
+        let cases: [&[&str]; 12] = [
+            &["--motion-periods", "-1"],
+            &["--motion-periods", "nan"],
             &["--budget-ms", "0"],
             &["--budget-ms", "nan"],
             &["--clearance", "-0.1"],

@@ -13,9 +13,10 @@ use ipc_types::{
 };
 
 use crate::ipc::{self, Provenance, Timing};
-pub use guard::DeadlineGuard;
 use crate::optim::Budget;
 use crate::planner::{Plan, PlanError, Planner, World};
+pub use guard::DeadlineGuard;
+pub use motion::MotionMargin;
 
 /// Planning slower than the budget by more than this is an overrun (WARN).
 pub const OVERRUN_SLACK: Duration = Duration::from_millis(5);
@@ -185,6 +186,8 @@ pub struct Replanner {
     start: Point2,
     goal: GoalTarget,
     snapshot: Option<(Header, Vec<Disc>)>,
+    /// The snapshot's discs grown by their motion margins: what the planner plans around.
+    motion: MotionMargin,
     state: Option<RobotState>,
     trackers: [SeqTracker; 3],
     rejects: Rejects,
@@ -209,6 +212,7 @@ impl Replanner {
                 point: goal,
             },
             snapshot: None,
+            motion: MotionMargin::new(0.0),
             state: None,
             trackers: [SeqTracker::new(); 3],
             rejects: Rejects::default(),
@@ -217,6 +221,14 @@ impl Replanner {
             last_path: None,
             bad_streak: false,
         }
+    }
+
+    /// Grows every obstacle the planner plans around by `periods` times its largest recent
+    /// step (see [`MotionMargin`]); paths are still judged OK or UNSAFE on the snapshot as
+    /// received. The default is 0 (no margin).
+    pub fn with_motion_periods(mut self, periods: f64) -> Self {
+        self.motion = MotionMargin::new(periods);
+        self
     }
 
     /// Counts a reject of `error` on `stream`.
@@ -256,6 +268,7 @@ impl Replanner {
         let discs = ipc::obstacle_discs(msg, now_ns)
             .map_err(|error| self.reject(Stream::Obstacles, error))?;
         self.sequence(Stream::Obstacles, &msg.header)?;
+        self.motion.observe(&discs);
         self.snapshot = Some((msg.header, discs));
         Ok(std::mem::replace(&mut self.outage, false))
     }
@@ -335,10 +348,12 @@ impl Replanner {
         if self.skip().is_some() {
             return None;
         }
-        let (header, discs) = self.snapshot.as_ref()?;
+        let (header, real) = self.snapshot.as_ref()?;
         let start = self
             .state
             .map_or(self.start, |s| Point2::new(s.odom.x, s.odom.y));
+        let clearance = self.planner.config().path.clearance;
+        let discs = self.motion.grown(start, self.goal.point, clearance);
         let world = World {
             start,
             goal: self.goal.point,
@@ -350,7 +365,18 @@ impl Replanner {
             goal_seq: self.goal.seq,
         };
         self.inner = self.guard.inner_budget();
-        let result = self.planner.plan(&world, Budget::Time(self.inner));
+        let mut result = self.planner.plan(&world, Budget::Time(self.inner));
+        // The growth may close a gap that is open: "no path" is the real field's answer.
+        if let Ok(plan) = &mut result
+            && plan.exact_length.is_none()
+            && discs != &real[..]
+        {
+            let real_world = World {
+                obstacles: real,
+                ..world
+            };
+            plan.exact_length = self.planner.exact_length(&real_world);
+        }
         Some(Attempt {
             result,
             start,
@@ -409,5 +435,6 @@ impl Replanner {
 }
 
 mod guard;
+mod motion;
 #[cfg(test)]
 mod tests;

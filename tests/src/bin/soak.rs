@@ -141,7 +141,10 @@ fn main() -> ExitCode {
         if let Some(cpu) = cpu
             && cpu >= cpus
         {
-            return bad_flag(format!("{flag} {cpu}: this machine has CPUs 0..{}", cpus - 1));
+            return bad_flag(format!(
+                "{flag} {cpu}: this machine has CPUs 0..{}",
+                cpus - 1
+            ));
         }
     }
     refresh_daemons();
