@@ -14,6 +14,7 @@
 //! offsets, units, sizes and type names, enough to mirror the structs in a header file.
 #![allow(unsafe_code)] // the ZeroCopySend derive expands to an `unsafe impl`; now_ns calls libc
 
+pub mod cli;
 pub mod goal;
 pub mod header;
 pub mod message;

@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use clap::Parser;
+use ipc_types::cli::{parse_namespace, parse_point};
 use ipc_types::scenario::Scenario;
 use ipc_types::{
     Disc, Dynamics, Header, MAX_OBSTACLES, ObstacleSnapshot, Point2, validate_namespace,
@@ -226,19 +227,6 @@ fn homes(scenario: &Scenario, args: &Args) -> Result<Vec<Disc>, FlagError> {
     Ok(homes)
 }
 
-/// Parses "x,y" (finite numbers, spaces allowed).
-pub fn parse_point(s: &str) -> Result<Point2, String> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    let [x, y] = parts.as_slice() else {
-        return Err(format!("expected 'x,y', got '{s}'"));
-    };
-    let num = |p: &str| match p.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("'{p}' is not a finite number (in '{s}')")),
-    };
-    Ok(Point2::new(num(x)?, num(y)?))
-}
-
 /// Longest accepted `--period-ms` (one hour).
 const MAX_PERIOD_MS: f64 = 3_600_000.0;
 
@@ -256,11 +244,6 @@ fn parse_non_negative(s: &str) -> Result<f64, String> {
         Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
         _ => Err(format!("'{s}' is not a finite number >= 0")),
     }
-}
-
-fn parse_namespace(s: &str) -> Result<String, String> {
-    validate_namespace(s).map_err(|e| e.to_string())?;
-    Ok(s.to_owned())
 }
 
 #[cfg(test)]

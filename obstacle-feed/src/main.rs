@@ -9,13 +9,14 @@ use std::io::IsTerminal;
 use std::process::ExitCode;
 
 use clap::Parser;
+use ipc_types::cli::{flag_error, one_line};
 use obstacle_feed::config::{Args, FlagError};
 use tracing_subscriber::EnvFilter;
 
 fn main() -> ExitCode {
     let args = match Args::try_parse() {
         Ok(args) => args,
-        Err(e) => return flag_error(&e),
+        Err(e) => return flag_error("obstacle-feed", &e),
     };
     tracing_subscriber::fmt()
         .with_env_filter(EnvFilter::try_from_default_env().unwrap_or_else(|_| "info".into()))
@@ -25,7 +26,7 @@ fn main() -> ExitCode {
     match obstacle_feed::node::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("obstacle-feed: error: {}", one_line(&e));
+            eprintln!("obstacle-feed: error: {}", one_line(e.as_ref()));
             if e.is::<FlagError>() {
                 ExitCode::from(2)
             } else {
@@ -33,34 +34,4 @@ fn main() -> ExitCode {
             }
         }
     }
-}
-
-/// The error chain on one line (`{:#}`), skipping a cause already quoted by its parent.
-fn one_line(e: &anyhow::Error) -> String {
-    let mut line = String::new();
-    for cause in e.chain().map(ToString::to_string) {
-        if !line.contains(&cause) {
-            if !line.is_empty() {
-                line.push_str(": ");
-            }
-            line.push_str(&cause);
-        }
-    }
-    line
-}
-
-/// A clap error as one line on stderr (`obstacle-feed: error: ...`, naming the flag and why), exit
-/// code 2; `--help` and `--version` print as usual and exit 0.
-fn flag_error(e: &clap::Error) -> ExitCode {
-    if !e.use_stderr() {
-        let _ = e.print();
-        return ExitCode::SUCCESS;
-    }
-    let text = e.to_string();
-    let first = text.lines().next().unwrap_or("bad arguments");
-    eprintln!(
-        "obstacle-feed: error: {}",
-        first.trim_start_matches("error: ")
-    );
-    ExitCode::from(2)
 }

@@ -16,7 +16,7 @@ use tracing_subscriber::EnvFilter;
 fn main() -> ExitCode {
     let args = match Args::try_parse() {
         Ok(args) => args,
-        Err(e) => return flag_error(&e),
+        Err(e) => return ipc_types::cli::flag_error("planner-daemon", &e),
     };
     tracing_subscriber::fmt()
         .with_env_filter(
@@ -33,20 +33,4 @@ fn main() -> ExitCode {
             ExitCode::from(if bad_flag { 2 } else { 1 })
         }
     }
-}
-
-/// A clap error as one line on stderr (`planner-daemon: error: ...`, naming the flag and why), exit
-/// code 2; `--help` and `--version` print as usual and exit 0.
-fn flag_error(e: &clap::Error) -> ExitCode {
-    if !e.use_stderr() {
-        let _ = e.print();
-        return ExitCode::SUCCESS;
-    }
-    let text = e.to_string();
-    let first = text.lines().next().unwrap_or("bad arguments");
-    eprintln!(
-        "planner-daemon: error: {}",
-        first.trim_start_matches("error: ")
-    );
-    ExitCode::from(2)
 }

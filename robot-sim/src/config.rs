@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use clap::Parser;
+use ipc_types::cli::{parse_namespace, parse_point, range_parser};
 use ipc_types::scenario::Scenario;
 use ipc_types::{Point2, Pose2, validate_namespace};
 
@@ -159,32 +160,6 @@ impl SimConfig {
             scenario,
         })
     }
-}
-
-/// Parses "x,y" (finite numbers, spaces allowed).
-pub fn parse_point(s: &str) -> Result<Point2, String> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    let [x, y] = parts.as_slice() else {
-        return Err(format!("expected 'x,y', got '{s}'"));
-    };
-    let num = |p: &str| match p.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("'{p}' is not a finite number (in '{s}')")),
-    };
-    Ok(Point2::new(num(x)?, num(y)?))
-}
-
-/// A clap parser of a number in `[lo, hi]`.
-fn range_parser(lo: f64, hi: f64) -> impl Fn(&str) -> Result<f64, String> + Clone {
-    move |s: &str| match s.trim().parse::<f64>() {
-        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
-        _ => Err(format!("'{s}' is not a number in [{lo}, {hi}]")),
-    }
-}
-
-fn parse_namespace(s: &str) -> Result<String, String> {
-    validate_namespace(s).map_err(|e| e.to_string())?;
-    Ok(s.to_owned())
 }
 
 #[cfg(test)]

@@ -81,7 +81,7 @@ fn parse_decision(s: &str) -> Result<Decision, String> {
 fn main() -> ExitCode {
     let args = match Args::try_parse() {
         Ok(args) => args,
-        Err(e) => return flag_error(&e),
+        Err(e) => return ipc_types::cli::flag_error("plan", &e),
     };
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
@@ -276,17 +276,4 @@ fn print(as_json: bool, out: &Value) -> Result<(), String> {
         None => println!("no collision-free path exists among the obstacles"),
     }
     Ok(())
-}
-
-/// A clap error as one line on stderr (`plan: error: ...`, naming the flag and why), exit
-/// code 2; `--help` and `--version` print as usual and exit 0.
-fn flag_error(e: &clap::Error) -> ExitCode {
-    if !e.use_stderr() {
-        let _ = e.print();
-        return ExitCode::SUCCESS;
-    }
-    let text = e.to_string();
-    let first = text.lines().next().unwrap_or("bad arguments");
-    eprintln!("plan: error: {}", first.trim_start_matches("error: "));
-    ExitCode::from(2)
 }

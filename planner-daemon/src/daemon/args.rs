@@ -8,10 +8,10 @@ use clap::Parser;
 use ipc_types::Point2;
 use ipc_types::scenario::Scenario;
 
-use crate::cli::parse_point;
 use crate::optim::Algorithm;
 use crate::path::{MAX_HANDLES, PathParams};
 use crate::planner::{PlannerConfig, Variant};
+use ipc_types::cli::{parse_namespace, parse_point, parse_prefix};
 
 /// Replanning daemon: on every obstacle snapshot (and every new goal) plans a collision-free
 /// path from the robot's odometry pose to the goal with the hybrid HHO-AVOA (or a baseline) on
@@ -97,18 +97,6 @@ impl Args {
         let period = scenario.dynamics.map_or(STATIC_PERIOD_S, |d| d.period_s);
         Duration::from_secs_f64(period * f64::from(self.stale_periods))
     }
-}
-
-fn parse_namespace(s: &str) -> Result<String, String> {
-    ipc_types::validate_namespace(s)
-        .map(|()| s.to_owned())
-        .map_err(|e| e.to_string())
-}
-
-fn parse_prefix(s: &str) -> Result<String, String> {
-    ipc_types::transport::iceoryx_config(Some(s))
-        .map(|_| s.to_owned())
-        .map_err(|e| e.to_string())
 }
 
 fn parse_agents(s: &str) -> Result<usize, String> {

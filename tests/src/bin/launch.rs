@@ -57,7 +57,7 @@ fn positive(s: &str) -> Result<f64, String> {
 fn main() -> ExitCode {
     let args = match Args::try_parse() {
         Ok(args) => args,
-        Err(e) => return flag_error(&e),
+        Err(e) => return ipc_types::cli::flag_error("launch", &e),
     };
     let scenario_path = args.scenario.clone().unwrap_or_else(default_scenario);
     let scenario = match Scenario::load(&scenario_path) {
@@ -95,17 +95,4 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
-}
-
-/// A clap error as one line on stderr (`launch: error: ...`, naming the flag and why), exit
-/// code 2; `--help` and `--version` print as usual and exit 0.
-fn flag_error(e: &clap::Error) -> ExitCode {
-    if !e.use_stderr() {
-        let _ = e.print();
-        return ExitCode::SUCCESS;
-    }
-    let text = e.to_string();
-    let first = text.lines().next().unwrap_or("bad arguments");
-    eprintln!("launch: error: {}", first.trim_start_matches("error: "));
-    ExitCode::from(2)
 }
