@@ -374,6 +374,7 @@ impl Daemon<'_> {
 
     fn summary(&mut self) {
         self.log.overrun_warned = false;
+        release_free_heap();
         if let Some(s) = self.replanner.take_summary() {
             info!(
                 replans = s.replans,
@@ -384,6 +385,20 @@ impl Daemon<'_> {
                 "summary"
             );
         }
+    }
+}
+
+/// Hands the heap's free pages back to the kernel (glibc `malloc_trim`), every summary
+/// period: each plan allocates and frees its seeds, convergence curve and exact-solver
+/// graph, and glibc otherwise keeps the fragmented pages, so the resident set creeps up by
+/// a few kB per minute although the live heap is constant.
+fn release_free_heap() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    #[allow(unsafe_code)]
+    // SAFETY: malloc_trim has no preconditions; it is thread-safe and only returns free
+    // memory to the kernel.
+    unsafe {
+        libc::malloc_trim(0);
     }
 }
 
