@@ -73,7 +73,7 @@ use iceoryx2::prelude::*;
 use iceoryx2::service::service_name::ServiceNameError as IoxServiceNameError;
 
 pub use inbox::Inbox;
-pub use topic::Topic;
+pub use topic::{Topic, TopicSendError};
 
 use crate::service::ServiceNameError;
 

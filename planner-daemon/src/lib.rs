@@ -13,7 +13,6 @@
 //! Nothing in this library logs, touches iceoryx2 or reads the clock, except the optimizer
 //! driver and the planner, which own the time budget, and [`daemon`], the daemon's node.
 
-pub mod cli;
 pub mod daemon;
 pub mod exact;
 pub mod ipc;

@@ -250,12 +250,21 @@ impl Planner {
     /// The exact shortest path's length on `world` with the obstacles inflated by the
     /// configured clearance (`None`: no path, or the start or goal is inside one).
     pub fn exact_length(&mut self, world: &World<'_>) -> Option<f64> {
-        let inflated: Vec<Disc> = world
-            .obstacles
+        let inflated = self.inflated(world.obstacles);
+        self.exact_length_among(world, &inflated)
+    }
+
+    /// `obstacles` grown by the configured clearance.
+    fn inflated(&self, obstacles: &[Disc]) -> Vec<Disc> {
+        obstacles
             .iter()
             .map(|d| d.inflated(self.cfg.path.clearance))
-            .collect();
-        match self.exact.solve(world.start, world.goal, &inflated) {
+            .collect()
+    }
+
+    /// The exact shortest path's length from `world`'s start to its goal among `inflated`.
+    fn exact_length_among(&mut self, world: &World<'_>, inflated: &[Disc]) -> Option<f64> {
+        match self.exact.solve(world.start, world.goal, inflated) {
             Ok(Some(sp)) => Some(sp.length),
             Ok(None) | Err(_) => None,
         }
@@ -280,15 +289,8 @@ impl Planner {
             report.clone()
         };
 
-        let inflated: Vec<Disc> = world
-            .obstacles
-            .iter()
-            .map(|d| d.inflated(self.cfg.path.clearance))
-            .collect();
-        let exact_length = match self.exact.solve(world.start, world.goal, &inflated) {
-            Ok(Some(sp)) => Some(sp.length),
-            Ok(None) | Err(_) => None,
-        };
+        let inflated = self.inflated(world.obstacles);
+        let exact_length = self.exact_length_among(world, &inflated);
 
         let previous_best = self
             .last_population

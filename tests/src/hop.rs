@@ -33,14 +33,15 @@ use hdrhistogram::Histogram;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
 use ipc_types::transport::{
-    Inbox, NodeOpenError, Svc, TestDomain, Topic, TopicOpenError, iceoryx_config, open_node,
+    Inbox, NodeOpenError, Svc, TestDomain, Topic, TopicOpenError, TopicSendError, iceoryx_config,
+    open_node,
 };
 use ipc_types::{Header, ObstacleSnapshot, PlannedPath, RobotState, now_ns};
 
-pub use probe::{Probe, pin_to_cpu};
+pub use probe::Probe;
 pub use report::{Figure, HopReport, ModeReport, table};
 
-use crate::proc::{Proc, describe, unique_name};
+use crate::proc::{Proc, describe, pin_to_cpu, unique_name};
 
 /// The line the echo prints once its ports are open.
 pub const ECHO_READY: &str = "hop echo ready";
@@ -133,9 +134,9 @@ pub enum HopError {
     /// A topic could not be opened.
     #[error(transparent)]
     Topic(#[from] TopicOpenError),
-    /// A ping or pong could not be sent (`TopicSendError`'s message).
-    #[error("{0}")]
-    Send(String),
+    /// A ping or pong could not be sent.
+    #[error(transparent)]
+    Send(#[from] TopicSendError),
     /// The WaitSet could not be created, attached or run.
     #[error("WaitSet: {0}")]
     WaitSet(String),
@@ -245,9 +246,7 @@ impl<T: Probe> Pinger<'_, T> {
     fn exchange(&mut self, timeout: Duration) -> Result<Option<Times>, HopError> {
         let header = self.pings.next_header();
         self.msg.set_header(header);
-        self.pings
-            .send(&self.msg)
-            .map_err(|e| HopError::Send(e.to_string()))?;
+        self.pings.send(&self.msg)?;
         let deadline = Instant::now() + timeout;
         let got = Cell::new(None);
         let mut take = |m: &T| {
@@ -394,7 +393,7 @@ fn measure<T: Probe>(cfg: &HopConfig, wait: WaitMode) -> Result<ModeReport, HopE
 struct Echoer<T: Probe> {
     pongs: Topic<T>,
     pong: T,
-    error: Option<String>,
+    error: Option<TopicSendError>,
 }
 
 impl<T: Probe> Echoer<T> {
@@ -404,7 +403,7 @@ impl<T: Probe> Echoer<T> {
         self.pong.set_echo_rx_ns(now_ns());
         self.pong.set_header(Header::now(ping.header().seq));
         if let Err(e) = self.pongs.send(&self.pong) {
-            self.error = Some(e.to_string());
+            self.error = Some(e);
         }
     }
 }

@@ -228,6 +228,39 @@ impl Drop for Proc {
     }
 }
 
+/// Pins the calling thread to `cpu` (`sched_setaffinity`, like `taskset -c`). Threads and
+/// processes it starts afterwards inherit the affinity. Async-signal-safe (two raw syscalls,
+/// no allocation), so [`pin_child`] runs it between fork and exec.
+pub fn pin_to_cpu(cpu: usize) -> std::io::Result<()> {
+    if cpu >= libc::CPU_SETSIZE as usize {
+        return Err(std::io::Error::from_raw_os_error(libc::EINVAL));
+    }
+    #[allow(unsafe_code)]
+    // SAFETY: `set` is a plain bit set on our stack, zero-initialised (a valid empty set),
+    // `cpu` is below CPU_SETSIZE so CPU_SET stays inside it, and sched_setaffinity only
+    // reads `size_of::<cpu_set_t>()` bytes of it.
+    let rc = unsafe {
+        let mut set: libc::cpu_set_t = std::mem::zeroed();
+        libc::CPU_SET(cpu, &mut set);
+        libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set)
+    };
+    if rc != 0 {
+        return Err(std::io::Error::last_os_error());
+    }
+    Ok(())
+}
+
+/// Has `cmd`'s child pin itself to `cpu` before exec.
+pub fn pin_child(cmd: &mut Command, cpu: usize) {
+    use std::os::unix::process::CommandExt;
+    #[allow(unsafe_code)]
+    // SAFETY: the closure runs in the forked child before exec and only calls
+    // `pin_to_cpu`, which is async-signal-safe and allocates nothing.
+    unsafe {
+        cmd.pre_exec(move || pin_to_cpu(cpu));
+    }
+}
+
 /// Asks the kernel to send SIGTERM to the child when its parent thread dies.
 fn terminate_with_parent(cmd: &mut Command) {
     use std::os::unix::process::CommandExt;

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Result, bail};
 
-use crate::proc::{Proc, bin, describe};
+use crate::proc::{Proc, bin, describe, pin_child};
 
 /// How to start the system.
 #[derive(Debug, Clone)]
@@ -30,9 +30,8 @@ pub struct SystemConfig {
     /// Pin daemon `i` (feed, planner, sim) to one CPU (`sched_setaffinity` before exec).
     pub pin_cpu: [Option<usize>; 3],
     /// Start the daemons in a process group of their own, so a terminal's Ctrl-C reaches
-    /// only the supervisor (which then stops them), and have each receive SIGTERM when the
-    /// supervisor's spawning thread dies (`PR_SET_PDEATHSIG`), so none outlives a killed
-    /// supervisor.
+    /// only the supervisor (which then stops them). (Every child of [`Proc::spawn`] also
+    /// gets SIGTERM when the supervisor's spawning thread dies, so none outlives it.)
     pub detach: bool,
 }
 
@@ -77,35 +76,10 @@ impl SystemConfig {
         if self.detach {
             std::os::unix::process::CommandExt::process_group(&mut cmd, 0);
         }
-        pre_exec(&mut cmd, self.pin_cpu[index], self.detach);
+        if let Some(cpu) = self.pin_cpu[index] {
+            pin_child(&mut cmd, cpu);
+        }
         cmd
-    }
-}
-
-/// Installs the child-side set-up: CPU affinity and the parent-death signal.
-fn pre_exec(cmd: &mut Command, cpu: Option<usize>, death_signal: bool) {
-    use std::os::unix::process::CommandExt;
-    if cpu.is_none() && !death_signal {
-        return;
-    }
-    #[allow(unsafe_code)]
-    // SAFETY: the closure runs in the forked child before exec and only makes two raw
-    // syscalls (sched_setaffinity, prctl), both async-signal-safe; it allocates nothing and
-    // touches no lock. The cpu_set_t is a plain bit set on the stack.
-    unsafe {
-        cmd.pre_exec(move || {
-            if let Some(cpu) = cpu {
-                let mut set: libc::cpu_set_t = std::mem::zeroed();
-                libc::CPU_SET(cpu, &mut set);
-                if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) != 0 {
-                    return Err(std::io::Error::last_os_error());
-                }
-            }
-            if death_signal {
-                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM);
-            }
-            Ok(())
-        });
     }
 }
 
@@ -188,7 +162,7 @@ mod tests {
             "grep Cpus_allowed_list /proc/$$/status; echo $$ $(cut -d' ' -f5 /proc/$$/stat)",
         ]);
         std::os::unix::process::CommandExt::process_group(&mut cmd, 0);
-        pre_exec(&mut cmd, Some(0), true);
+        pin_child(&mut cmd, 0);
         let out = cmd.output().expect("run sh");
         let text = String::from_utf8_lossy(&out.stdout);
         let mut lines = text.lines();

@@ -14,8 +14,8 @@ use std::time::Duration;
 
 use clap::Parser;
 use ipc_types::Point2;
+use ipc_types::cli::{parse_point, parse_vector};
 use ipc_types::scenario::Scenario;
-use planner_daemon::cli::{parse_point, parse_vector};
 use planner_daemon::exact::shortest_path;
 use planner_daemon::optim::{Algorithm, Budget};
 use planner_daemon::path::{PathEval, PathParams, PathProblem};

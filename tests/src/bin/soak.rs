@@ -168,7 +168,7 @@ fn main() -> ExitCode {
     if let Some(cpu) = args.pin_others {
         system.pin_cpu[0] = Some(cpu);
         system.pin_cpu[2] = Some(cpu);
-        if let Err(e) = harness::hop::pin_to_cpu(cpu) {
+        if let Err(e) = harness::proc::pin_to_cpu(cpu) {
             eprintln!("soak: cannot pin the monitor to CPU {cpu}: {e}");
             return ExitCode::from(1);
         }

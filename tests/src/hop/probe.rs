@@ -122,27 +122,6 @@ impl Probe for PlannedPath {
     }
 }
 
-/// Pins the calling thread to `cpu` (`sched_setaffinity`, like `taskset -c`). Threads it
-/// spawns afterwards inherit the affinity.
-pub fn pin_to_cpu(cpu: usize) -> std::io::Result<()> {
-    if cpu >= libc::CPU_SETSIZE as usize {
-        return Err(std::io::Error::from_raw_os_error(libc::EINVAL));
-    }
-    #[allow(unsafe_code)]
-    // SAFETY: `set` is a plain bit set on our stack, zero-initialised (a valid empty set),
-    // `cpu` is below CPU_SETSIZE so CPU_SET stays inside it, and sched_setaffinity only
-    // reads `size_of::<cpu_set_t>()` bytes of it.
-    let rc = unsafe {
-        let mut set: libc::cpu_set_t = std::mem::zeroed();
-        libc::CPU_SET(cpu, &mut set);
-        libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set)
-    };
-    if rc != 0 {
-        return Err(std::io::Error::last_os_error());
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
