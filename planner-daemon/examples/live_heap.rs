@@ -45,7 +45,12 @@ fn rss_kb() -> Option<u64> {
 
 /// `paper-dynamic`'s field, each obstacle moved along its own small circle at step `k`.
 fn field(k: usize) -> [Disc; 4] {
-    let homes = [(-2.0, -4.0, 1.0), (-2.0, 2.0, 1.5), (1.0, 0.0, 1.2), (-6.0, 0.0, 0.8)];
+    let homes = [
+        (-2.0, -4.0, 1.0),
+        (-2.0, 2.0, 1.5),
+        (1.0, 0.0, 1.2),
+        (-6.0, 0.0, 0.8),
+    ];
     core::array::from_fn(|i| {
         let (x, y, r) = homes[i];
         let a = 0.05 * k as f64 + i as f64;
