@@ -13,16 +13,17 @@
 //! ```
 //! A receiver rejects a non-finite coordinate or a stamp in its future ([`Goal::validate`]).
 
-use iceoryx2::prelude::*;
+#[cfg(feature = "iceoryx2")]
+use iceoryx2::prelude::ZeroCopySend;
 
 use crate::header::{FUTURE_TOLERANCE_NS, Header};
 use crate::message::{self, Message, MessageError};
 use crate::world::Point2;
 
 /// A new goal request.
-#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "iceoryx2", derive(ZeroCopySend), type_name("replan::Goal"))]
 #[repr(C)]
-#[type_name("replan::Goal")]
 pub struct Goal {
     /// Sequence number (one per goal) and stamp.
     pub header: Header,

@@ -13,14 +13,19 @@
 //! `struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec * 1000000000ull + t.tv_nsec;`
 //! (Rust's `std::time::Instant` reads the same clock on Linux but does not expose the value.)
 
-use iceoryx2::prelude::*;
+#[cfg(feature = "iceoryx2")]
+use iceoryx2::prelude::ZeroCopySend;
 
 use crate::message::MessageError;
 
 /// Sequence number and monotonic time stamp, first in every message.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "iceoryx2",
+    derive(ZeroCopySend),
+    type_name("replan::Header")
+)]
 #[repr(C)]
-#[type_name("replan::Header")]
 pub struct Header {
     /// Per-publisher message counter, starting at 0.
     pub seq: u64,

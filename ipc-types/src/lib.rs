@@ -1,20 +1,20 @@
 //! The replanning system's vocabulary.
 //!
 //! - [`world`]: plain world types shared by every crate (`Point2`, `Disc`, `Pose2`);
-//! - [`scenario`]: scenario files (SPEC §1) and the Monte Carlo start/goal draw;
+//! - [`scenario`]: scenario files (SPEC §1);
 //! - the `#[repr(C)]` iceoryx2 messages, one module per family — [`obstacles`],
 //!   [`robot_state`], [`goal`], [`path`] — each starting with the [`header::Header`]
 //!   `{ seq, stamp_ns }` stamped by [`now_ns`] (`CLOCK_MONOTONIC`), each with a
 //!   `validate(now_ns)` for receivers ([`message`]);
-//! - [`service`]: the service names `replan/<namespace>/<topic>`;
-//! - [`transport`]: the iceoryx2 plumbing the three daemons share (node, `Topic<T>` to
-//!   publish, `Inbox<T>` to receive, event wake-ups).
+//! - [`service`]: the service names `replan/<namespace>/<topic>`.
+//!
+//! The iceoryx2 plumbing (nodes, ports, wake-ups) is the `node-runtime` crate's; this crate
+//! uses iceoryx2 only for the `ZeroCopySend` derive of its messages.
 //!
 //! The module docs of the message modules are written for C/C++ authors: field order,
 //! offsets, units, sizes and type names, enough to mirror the structs in a header file.
 #![allow(unsafe_code)] // the ZeroCopySend derive expands to an `unsafe impl`; now_ns calls libc
 
-pub mod cli;
 pub mod goal;
 pub mod header;
 pub mod message;
@@ -23,7 +23,6 @@ pub mod path;
 pub mod robot_state;
 pub mod scenario;
 pub mod service;
-pub mod transport;
 pub mod world;
 
 pub use goal::Goal;
@@ -39,6 +38,6 @@ pub use robot_state::{
     NO_SEQ, PoseWire, ROBOT_COLLIDING, ROBOT_REACHED, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE,
     ROBOT_STOPPED_UNSAFE, RobotState,
 };
-pub use scenario::{Dynamics, Scenario, ScenarioError};
+pub use scenario::{Dynamics, STATIC_PERIOD_S, Scenario, ScenarioError};
 pub use service::{ServiceNameError, service_name, validate_namespace};
 pub use world::{Disc, Point2, Pose2};

@@ -4,12 +4,24 @@
 
 use core::fmt::Debug;
 
-use iceoryx2::prelude::ZeroCopySend;
-
 use crate::header::Header;
 
+/// What a message type must be to travel over iceoryx2: `ZeroCopySend` (with the `iceoryx2`
+/// feature, which the `node-runtime` crate turns on), nothing without it, so that the pure
+/// libraries can use the message types without depending on iceoryx2.
+#[cfg(feature = "iceoryx2")]
+pub trait Wire: iceoryx2::prelude::ZeroCopySend {}
+#[cfg(feature = "iceoryx2")]
+impl<T: iceoryx2::prelude::ZeroCopySend> Wire for T {}
+/// What a message type must be to travel over iceoryx2 (nothing without the `iceoryx2`
+/// feature).
+#[cfg(not(feature = "iceoryx2"))]
+pub trait Wire {}
+#[cfg(not(feature = "iceoryx2"))]
+impl<T> Wire for T {}
+
 /// A message type that travels on one topic of a namespace.
-pub trait Message: Debug + Copy + ZeroCopySend + 'static {
+pub trait Message: Debug + Copy + Wire + 'static {
     /// The topic (last service-name component), e.g. `"obstacles"`.
     const TOPIC: &'static str;
 

@@ -27,7 +27,8 @@
 //! radius, a radius ≤ 0, a negative or non-finite `period_s`, unknown flag bits, or a stamp in
 //! its future ([`ObstacleSnapshot::validate`]).
 
-use iceoryx2::prelude::*;
+#[cfg(feature = "iceoryx2")]
+use iceoryx2::prelude::ZeroCopySend;
 
 use crate::header::{FUTURE_TOLERANCE_NS, Header};
 use crate::message::{self, CapacityError, Message, MessageError};
@@ -43,9 +44,13 @@ pub const OBSTACLES_DYNAMIC: u32 = 1 << 0;
 pub const OBSTACLES_KNOWN_FLAGS: u32 = OBSTACLES_DYNAMIC;
 
 /// One circular obstacle on the wire: centre and radius (m).
-#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "iceoryx2",
+    derive(ZeroCopySend),
+    type_name("replan::ObstacleWire")
+)]
 #[repr(C)]
-#[type_name("replan::ObstacleWire")]
 pub struct ObstacleWire {
     /// Centre x (m).
     pub x: f64,
@@ -72,9 +77,13 @@ impl From<ObstacleWire> for Disc {
 }
 
 /// The current obstacle set.
-#[derive(Debug, Clone, Copy, ZeroCopySend)]
+#[derive(Debug, Clone, Copy)]
+#[cfg_attr(
+    feature = "iceoryx2",
+    derive(ZeroCopySend),
+    type_name("replan::ObstacleSnapshot")
+)]
 #[repr(C)]
-#[type_name("replan::ObstacleSnapshot")]
 pub struct ObstacleSnapshot {
     /// Sequence number and stamp.
     pub header: Header,

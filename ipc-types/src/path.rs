@@ -29,7 +29,8 @@
 //! cost/length/duration, a NaN clearance, an unknown status or algorithm, status OK with fewer
 //! than 2 waypoints, or any of its three stamps in its future ([`PlannedPath::validate`]).
 
-use iceoryx2::prelude::*;
+#[cfg(feature = "iceoryx2")]
+use iceoryx2::prelude::ZeroCopySend;
 
 use crate::header::{FUTURE_TOLERANCE_NS, Header};
 use crate::message::{self, CapacityError, Message, MessageError};
@@ -84,9 +85,13 @@ pub fn algorithm_code(name: &str) -> Option<u32> {
 }
 
 /// One planning cycle's path and the facts about how it was made.
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "iceoryx2",
+    derive(ZeroCopySend),
+    type_name("replan::PlannedPath")
+)]
 #[repr(C)]
-#[type_name("replan::PlannedPath")]
 pub struct PlannedPath {
     /// Sequence number and stamp.
     pub header: Header,

@@ -29,7 +29,8 @@
 //! rejected by [`RobotState::validate`], as are non-finite poses, velocities, goal or distance,
 //! a negative distance, a NaN clearance and a stamp in the future.
 
-use iceoryx2::prelude::*;
+#[cfg(feature = "iceoryx2")]
+use iceoryx2::prelude::ZeroCopySend;
 
 use crate::header::{FUTURE_TOLERANCE_NS, Header};
 use crate::message::{self, Message, MessageError};
@@ -56,9 +57,13 @@ pub const ROBOT_KNOWN_STATUS: u32 = ROBOT_REACHED
     | ROBOT_COLLIDING;
 
 /// A planar pose on the wire (m, m, rad).
-#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "iceoryx2",
+    derive(ZeroCopySend),
+    type_name("replan::PoseWire")
+)]
 #[repr(C)]
-#[type_name("replan::PoseWire")]
 pub struct PoseWire {
     /// x (m).
     pub x: f64,
@@ -85,9 +90,13 @@ impl From<PoseWire> for Pose2 {
 }
 
 /// The robot's state after one simulator step.
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "iceoryx2",
+    derive(ZeroCopySend),
+    type_name("replan::RobotState")
+)]
 #[repr(C)]
-#[type_name("replan::RobotState")]
 pub struct RobotState {
     /// Sequence number and stamp.
     pub header: Header,

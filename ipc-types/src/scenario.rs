@@ -27,7 +27,6 @@
 //! (0-based index).
 
 mod locate;
-mod trial;
 
 #[cfg(test)]
 mod tests;
@@ -41,7 +40,9 @@ use toml::Spanned;
 use crate::obstacles::MAX_OBSTACLES;
 use crate::world::{Disc, Point2};
 
-pub use trial::{TRIAL_MAX_DRAWS, fnv1a64};
+/// The obstacle period of a static scenario (s): the feed republishes its snapshot this often
+/// as a heartbeat, and the planner and the simulator judge staleness by it.
+pub const STATIC_PERIOD_S: f64 = 0.2;
 
 /// How the obstacles of a dynamic scenario move (SPEC §6).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,13 +1,9 @@
-//! Seeded obstacle motion (SPEC §6) and the obstacle feed daemon.
-//!
-//! - [`motion`] is pure: [`motion::ObstacleField::step`] advances one period when the
-//!   caller says so, and every random draw comes from a seed;
-//! - [`config`] turns the command line into a validated [`config::FeedConfig`] (pure apart
-//!   from reading the scenario file);
-//! - [`node`] is the daemon: the only module that touches iceoryx2, the clock and signals.
+//! Seeded obstacle motion (SPEC §6), pure: [`motion::ObstacleField::step`] advances one
+//! period when the caller says so, every random draw comes from a seed, and
+//! [`motion::ObstacleField::snapshot`] is the message the feed publishes. The daemon
+//! (`src/bin/obstacle-feed/`: its command line and its node) owns the clock, the ports and
+//! the logs.
 
-pub mod config;
 pub mod motion;
-pub mod node;
 
 pub use motion::{Dynamics, ExtraObstaclesError, MotionError, ObstacleField, extra_obstacles};

@@ -13,7 +13,7 @@
 use std::f64::consts::TAU;
 
 pub use ipc_types::Dynamics;
-use ipc_types::{Disc, Point2};
+use ipc_types::{Disc, Header, MAX_OBSTACLES, ObstacleSnapshot, Point2};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -155,6 +155,24 @@ impl ObstacleField {
     /// The dynamics, if any.
     pub fn dynamics(&self) -> Option<Dynamics> {
         self.dynamics
+    }
+
+    /// The snapshot of the field now, under `header`; a moving field is flagged dynamic with
+    /// its period. At most [`MAX_OBSTACLES`] obstacles (the scenario and the feed's flags
+    /// keep the field within it).
+    pub fn snapshot(&self, header: Header) -> ObstacleSnapshot {
+        let mut msg = ObstacleSnapshot {
+            header,
+            ..ObstacleSnapshot::default()
+        };
+        let discs = &self.current()[..self.current().len().min(MAX_OBSTACLES)];
+        if msg.set_obstacles(discs).is_err() {
+            msg.count = 0;
+        }
+        match self.dynamics() {
+            Some(d) => msg.with_period(d.period_s),
+            None => msg,
+        }
     }
 
     /// Periods stepped so far.

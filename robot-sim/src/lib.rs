@@ -1,15 +1,13 @@
 //! Differential wheeled mobile robot (DWMR): kinematics, odometry, path follower, collisions.
 //!
-//! Everything in this library but [`node`] is pure: time steps are passed in, randomness
-//! comes from seeds, and nothing logs or touches IPC. [`sim::Sim`] is the whole simulator
-//! as a pure step function; [`config`] turns the command line into its parameters;
-//! [`node`] (the daemon) owns the clock, the ports and the logs.
+//! Everything in this library is pure: time steps are passed in, randomness comes from
+//! seeds, and nothing logs or touches IPC. [`sim::Sim`] is the whole simulator as a pure step
+//! function. The daemon (`src/bin/robot-sim/`: its command line and its node) owns the clock,
+//! the ports and the logs.
 
 pub mod collision;
-pub mod config;
 pub mod follower;
 pub mod kinematics;
-pub mod node;
 pub mod odometry;
 pub mod sim;
 

@@ -8,7 +8,7 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use harness::proc::{bin, unique_name};
+use tools::proc::{bin, unique_name};
 
 use crate::support::{TempDir, exclusive, scenario};
 
@@ -197,19 +197,20 @@ fn bad_scenario_files_are_rejected_naming_file_key_and_value() {
     for f in bad_files() {
         let path = dir.write(&format!("{}.toml", f.name), &f.text);
         let file = path.to_str().expect("utf-8 path");
-        let runs: [(&str, Vec<&str>, i32); 6] = [
-            ("planner-daemon", vec!["--namespace", &ns], 1),
-            ("robot-sim", vec!["--namespace", &ns], 1),
-            ("obstacle-feed", vec!["--namespace", &ns], 1),
-            ("plan", vec![], 2),
-            ("launch", vec!["--namespace", &ns, "--timeout-s", "5"], 2),
-            ("montecarlo", vec!["--out", out, "--trials", "1"], 2),
+        // One exit-code convention for every binary: 2 = bad input, a bad file included.
+        let runs: [(&str, Vec<&str>); 6] = [
+            ("planner-daemon", vec!["--namespace", &ns]),
+            ("robot-sim", vec!["--namespace", &ns]),
+            ("obstacle-feed", vec!["--namespace", &ns]),
+            ("plan", vec![]),
+            ("launch", vec!["--namespace", &ns, "--timeout-s", "5"]),
+            ("montecarlo", vec!["--out", out, "--trials", "1"]),
         ];
-        for (name, extra, code) in runs {
+        for (name, extra) in runs {
             let mut args = vec!["--scenario", file];
             args.extend(extra);
             let what = format!("{name} on {}", f.name);
-            let line = one_line(&what, &run(name, &args), code);
+            let line = one_line(&what, &run(name, &args), 2);
             for needle in [file, &format!("`{}`", f.key), f.value] {
                 assert!(line.contains(needle), "{what}: {needle:?} not in {line:?}");
             }

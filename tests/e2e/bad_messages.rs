@@ -1,20 +1,20 @@
 //! Bad messages over IPC: this test is the publisher. It sends corrupt obstacle snapshots to
 //! a running `planner-daemon` and corrupt paths to a running `robot-sim` (same iceoryx2
-//! domain and namespace, `ipc_types::transport::Topic`), one at a time, and checks that the
+//! domain and namespace, `node_runtime::transport::Topic`), one at a time, and checks that the
 //! daemon keeps running, keeps its last good input, and logs each kind of rejection once at
 //! WARN (every further one at DEBUG).
 
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
-use harness::observer::{ObserverConfig, observe};
-use harness::proc::{Proc, describe};
-use harness::system::SystemConfig;
-use ipc_types::transport::{Topic, iceoryx_config, open_node};
 use ipc_types::{
     ALGORITHM_HHO_AVOA, Disc, Header, Message, ObstacleSnapshot, PATH_OK, PlannedPath, Point2,
     ROBOT_STOPPED_STALE, now_ns,
 };
+use node_runtime::transport::{Topic, iceoryx_config, open_node};
+use tools::observer::{ObserverConfig, observe};
+use tools::proc::{Proc, describe};
+use tools::system::SystemConfig;
 
 use crate::faults::{moving, secs};
 use crate::support::{TempDir, exclusive, isolated, scenario_text, start_daemon};

@@ -9,10 +9,10 @@
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
-use harness::observer::{Record, STOPPED_BITS, StatusChange};
-use harness::proc::{describe, unique_name};
-use harness::system::System;
 use ipc_types::{PATH_OK, PATH_STALE, ROBOT_REACHED, ROBOT_STOPPED_STALE, now_ns};
+use tools::observer::{Record, STOPPED_BITS, StatusChange};
+use tools::proc::{describe, unique_name};
+use tools::system::System;
 
 use crate::support::{Scripted, iox_entries, isolated, run_scripted};
 
@@ -481,7 +481,7 @@ fn running(pid: u32) -> bool {
 
 #[test]
 fn killed_launch_leaves_no_daemons_behind() {
-    let mut cmd = std::process::Command::new(harness::proc::bin("launch"));
+    let mut cmd = std::process::Command::new(tools::proc::bin("launch"));
     cmd.arg("--scenario")
         .arg(crate::support::scenario("paper-static.toml"))
         .args(["--verbose", "--timeout-s", "60"])
@@ -491,7 +491,7 @@ fn killed_launch_leaves_no_daemons_behind() {
         // start-up bound below; their age does not matter here.
         .env_remove("CARGO");
     let _machine = crate::support::exclusive();
-    let launch = harness::proc::Proc::spawn("launch", cmd, false).expect("spawn launch");
+    let launch = tools::proc::Proc::spawn("launch", cmd, false).expect("spawn launch");
     let ready = launch.wait_for_lines(|l| l.contains("ready"), 3, Duration::from_secs(30));
     assert_eq!(ready, 3, "the daemons did not start: {:?}", launch.output());
     let pid = launch.pid();
@@ -509,7 +509,7 @@ fn killed_launch_leaves_no_daemons_behind() {
     }
     let left: Vec<u32> = children.iter().copied().filter(|&c| running(c)).collect();
     for &c in &left {
-        harness::proc::signal_pid(c, libc::SIGKILL); // do not leave them behind either way
+        tools::proc::signal_pid(c, libc::SIGKILL); // do not leave them behind either way
     }
     println!(
         "FIGURE kill -9 launch: its 3 daemons gone {:.3} s later",

@@ -3,12 +3,12 @@
 use std::process::Command;
 use std::time::Duration;
 
-use harness::proc::Proc;
+use tools::proc::Proc;
 
 const FIGURES: [&str; 4] = ["ping_hop", "pong_hop", "round_trip", "echo_turnaround"];
 
 fn hop() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_hop"))
+    Command::new(tools::proc::bin("hop"))
 }
 
 fn us(f: &serde_json::Value, key: &str) -> f64 {

@@ -2,7 +2,7 @@
 
 use std::process::Command;
 
-use harness::proc::{Proc, bin, unique_name};
+use tools::proc::{Proc, bin, unique_name};
 
 use crate::support::scenario;
 

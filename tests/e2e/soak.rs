@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use harness::proc::{Proc, bin, unique_name};
+use tools::proc::{Proc, bin, unique_name};
 
 use crate::support::scenario;
 

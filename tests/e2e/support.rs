@@ -4,9 +4,9 @@ use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use harness::observer::{Control, ObserverConfig, Record, observe};
-use harness::proc::{Proc, describe, unique_name};
-use harness::system::{System, SystemConfig};
+use tools::observer::{Control, ObserverConfig, Record, observe};
+use tools::proc::{Proc, describe, unique_name};
+use tools::system::{System, SystemConfig};
 
 /// A scenario file of the repository.
 pub fn scenario(name: &str) -> PathBuf {
@@ -146,7 +146,7 @@ pub fn run_scripted(
 pub fn start_daemon(cfg: &SystemConfig, index: usize, log: &str) -> Proc {
     let mut cmd = cfg.command(index);
     cmd.env("RUST_LOG", log);
-    let name = harness::proc::DAEMONS[index].0;
+    let name = tools::proc::DAEMONS[index].0;
     let mut p = Proc::spawn(name, cmd, cfg.echo).expect("spawn the daemon");
     let ready = p.wait_for_line("ready", cfg.ready_timeout);
     assert!(

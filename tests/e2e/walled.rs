@@ -6,9 +6,9 @@
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
-use harness::observer::Record;
-use harness::proc::{Proc, cpu_seconds};
 use ipc_types::{PATH_NO_PATH, PATH_OK, Point2, ROBOT_STOPPED_NO_PATH, now_ns};
+use tools::observer::Record;
+use tools::proc::{Proc, cpu_seconds};
 
 use crate::faults::secs;
 use crate::support::{TempDir, isolated, run_scripted, scenario_text};
@@ -51,7 +51,7 @@ enum Step {
     Opened(u64, u64),
 }
 
-fn path_for(rec: &Record, goal_seq: u64, status: u32) -> Option<&harness::observer::PathSeen> {
+fn path_for(rec: &Record, goal_seq: u64, status: u32) -> Option<&tools::observer::PathSeen> {
     rec.paths
         .iter()
         .find(|p| p.msg.goal_seq == goal_seq && p.msg.status == status)

@@ -334,64 +334,6 @@ fn overrides_revalidate() {
     assert!(s.with_start(Point2::new(0.0, 11.0)).is_err());
 }
 
-#[test]
-fn trial_endpoints_are_deterministic_jittered_and_valid() {
-    let s = Scenario::load(scenarios_dir().join("paper-static.toml")).unwrap();
-    let clearance = 0.3;
-    let mut distinct = std::collections::HashSet::new();
-    for k in 0..200 {
-        let (a, b) = s.trial_endpoints(k, clearance);
-        assert_eq!(
-            (a, b),
-            s.trial_endpoints(k, clearance),
-            "trial {k} not reproducible"
-        );
-        for (p, nominal, jitter) in [(a, s.start, s.start_jitter), (b, s.goal, s.goal_jitter)] {
-            assert!(p.dist(nominal) <= jitter + 1e-12);
-            assert!(s.in_bounds(p));
-            assert!(
-                s.obstacles
-                    .iter()
-                    .all(|o| !o.inflated(clearance).contains(p)),
-                "trial {k}: {p:?}"
-            );
-        }
-        distinct.insert((a.x.to_bits(), b.y.to_bits()));
-    }
-    assert_eq!(distinct.len(), 200);
-    assert_eq!(s.trial_seed(3), 3 ^ fnv1a64(b"paper-static"));
-}
-
-#[test]
-fn trial_endpoints_depend_on_the_scenario_name() {
-    let a = Scenario::parse(VALID, FILE).unwrap();
-    let b = Scenario {
-        name: "u".into(),
-        ..a.clone()
-    };
-    assert_ne!(a.trial_endpoints(0, 0.0), b.trial_endpoints(0, 0.0));
-}
-
-#[test]
-fn trial_endpoints_fall_back_to_nominal_when_every_draw_is_rejected() {
-    // The start disc lies entirely inside the inflated obstacle 0 (clearance 5 m).
-    let s = Scenario::parse(VALID, FILE).unwrap();
-    let (a, _) = s.trial_endpoints(7, 5.0);
-    assert_eq!(a, s.start);
-    let still = Scenario {
-        start_jitter: 0.0,
-        ..s.clone()
-    };
-    assert_eq!(still.trial_endpoints(1, f64::NAN).0, s.start);
-}
-
-#[test]
-fn fnv1a64_matches_the_reference_values() {
-    assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
-    assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
-    assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
-}
-
 /// A mutation of a text: insert, delete or replace at a byte position.
 fn mutate(text: &str, pos: usize, len: usize, kind: u8, payload: &str) -> String {
     let floor = |mut i: usize| {
@@ -438,8 +380,6 @@ proptest! {
     #[test]
     fn mutations_of_a_valid_file_never_panic_and_accepted_ones_are_valid(
         muts in proptest::collection::vec((any::<usize>(), 0usize..12, any::<u8>(), token()), 1..4),
-        k in any::<u64>(),
-        clearance in -1.0f64..2.0,
     ) {
         let mut text = VALID.to_owned();
         for (pos, len, kind, payload) in &muts {
@@ -448,8 +388,7 @@ proptest! {
         match Scenario::parse(&text, FILE) {
             Ok(s) => {
                 prop_assert!(s.validate().is_ok());
-                let (a, b) = s.trial_endpoints(k, clearance);
-                prop_assert!(s.in_bounds(a) && s.in_bounds(b));
+                prop_assert!(s.in_bounds(s.start) && s.in_bounds(s.goal));
             }
             Err(e) => prop_assert!(e.to_string().contains(FILE)),
         }

@@ -1,0 +1,109 @@
+//! The daemon's command line: the flags every node takes, the planner's flags (shared with
+//! `plan`), and the replanning loop's own.
+
+use std::time::Duration;
+
+use clap::Parser;
+use ipc_types::STATIC_PERIOD_S;
+use ipc_types::scenario::Scenario;
+use node_runtime::cli::{NodeArgs, range_parser};
+use planner::optim::Budget;
+use planner_daemon::flags::PlannerFlags;
+
+/// Replanning daemon: on every obstacle snapshot (and every new goal) plans a collision-free
+/// path from the robot's odometry pose to the goal with the hybrid HHO-AVOA (or a baseline) on
+/// a time budget, warm-starting from its previous population, and publishes it on
+/// `replan/<namespace>/path`.
+#[derive(Debug, Clone, Parser)]
+#[command(name = "planner-daemon", version)]
+pub struct Args {
+    /// Scenario, namespace and domain.
+    #[command(flatten)]
+    pub node: NodeArgs,
+    /// The planner's configuration.
+    #[command(flatten)]
+    pub planner: PlannerFlags,
+    /// Wall-time budget per planning cycle (ms, 0.1 to 3600000).
+    #[arg(long, default_value_t = 50.0, value_parser = range_parser(0.1, 3_600_000.0), allow_hyphen_values = true)]
+    pub budget_ms: f64,
+    /// Grow each obstacle by this many times its largest step between snapshots over the
+    /// last 10 (at most 0.5 m), so a path still clears an obstacle that moves before the next
+    /// path replaces it (0 to 10; 0: off).
+    #[arg(long, default_value_t = 1.5, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    pub motion_periods: f64,
+    /// Obstacle periods without a snapshot before the last path is declared stale (>= 1).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..))]
+    pub stale_periods: u32,
+}
+
+impl Args {
+    /// The planning budget of one cycle.
+    pub fn budget(&self) -> Budget {
+        Budget::Time(Duration::from_secs_f64(self.budget_ms / 1e3))
+    }
+
+    /// How long without a snapshot before the path is stale: `stale_periods` obstacle periods.
+    pub fn stale_after(&self, scenario: &Scenario) -> Duration {
+        let period = scenario.dynamics.map_or(STATIC_PERIOD_S, |d| d.period_s);
+        Duration::from_secs_f64(period * f64::from(self.stale_periods))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    fn parse(extra: &[&str]) -> Result<Args, clap::Error> {
+        Args::try_parse_from(["planner-daemon"].iter().chain(extra))
+    }
+
+    #[test]
+    fn defaults_are_the_documented_ones() {
+        let sut = parse(&[]).unwrap();
+        assert_eq!(
+            sut.node.world.scenario,
+            PathBuf::from("scenarios/paper-dynamic.toml")
+        );
+        assert_eq!(
+            (sut.budget_ms, sut.stale_periods, sut.motion_periods),
+            (50.0, 3, 1.5)
+        );
+        assert_eq!(sut.budget(), Budget::Time(Duration::from_millis(50)));
+    }
+
+    #[test]
+    fn out_of_range_values_are_rejected_naming_the_flag() {
+        let cases: [&[&str]; 8] = [
+            &["--motion-periods", "-1"],
+            &["--motion-periods", "nan"],
+            &["--budget-ms", "0"],
+            &["--budget-ms", "nan"],
+            &["--stale-periods", "0"],
+            &["--namespace", "a/b"],
+            &["--start", "1,2,3"],
+            &["--agents", "3"],
+        ];
+        for case in cases {
+            let err = parse(case).unwrap_err();
+            assert_eq!(err.exit_code(), 2, "{case:?}");
+            assert!(err.to_string().contains(case[0]), "{case:?}: {err}");
+        }
+    }
+
+    #[test]
+    fn stale_age_is_counted_in_obstacle_periods() {
+        let sut = parse(&["--start", "-4.5,-2.5"]).unwrap();
+        assert_eq!(
+            sut.node.world.start,
+            Some(ipc_types::Point2::new(-4.5, -2.5))
+        );
+        let scenario = Scenario::parse(
+            "name = \"t\"\nbounds = [-3.0, 7.0]\nstart = [0.0, 0.0]\ngoal = [1.0, 1.0]\n\
+             start_heading = 0.0\nstart_jitter = 0.0\ngoal_jitter = 0.0\n",
+            "inline",
+        )
+        .unwrap();
+        assert_eq!(sut.stale_after(&scenario), Duration::from_secs_f64(0.6));
+    }
+}

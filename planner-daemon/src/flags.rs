@@ -1,0 +1,146 @@
+//! The planner's flags (clap derive), shared by `planner-daemon` and `plan`. Every numeric
+//! range is checked by a value parser, so a bad value exits with code 2 and one line naming
+//! the flag.
+
+use clap::Args;
+use ipc_types::scenario::Scenario;
+use planner::optim::Algorithm;
+use planner::path::{MAX_HANDLES, PathParams};
+use planner::plan::{PlannerConfig, Variant};
+
+/// The clearance of the daemon when `--clearance` is not given (m): robot radius 0.2 plus a
+/// margin of 0.1.
+pub const ROBOT_CLEARANCE: f64 = 0.3;
+/// The clearance of `plan` when `--clearance` is not given (m): a point robot, as in the
+/// paper (SPEC §2: offline experiments).
+pub const POINT_ROBOT_CLEARANCE: f64 = 0.0;
+
+/// How the planner plans: which optimizer, which variant, how many agents and handling
+/// points, which seed, how far from the obstacles.
+#[derive(Debug, Clone, Args)]
+pub struct PlannerFlags {
+    /// Optimizer: hybrid, hho, avoa, woa, gwo or sca.
+    #[arg(long, default_value = "hybrid")]
+    pub algorithm: Algorithm,
+    /// paper (as published) or refined (seeded from exact routes, locally refined).
+    #[arg(long, default_value = "refined")]
+    pub variant: Variant,
+    /// Population size N (>= 4).
+    #[arg(long, default_value_t = 100, value_parser = parse_agents)]
+    pub agents: usize,
+    /// Handling points n (decision vector of 2n numbers), 1..=64.
+    #[arg(long, default_value_t = 3, value_parser = parse_handles)]
+    pub handles: usize,
+    /// Seed of every random draw.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Obstacle inflation (m, >= 0): robot radius plus margin. Default: 0.3 for the daemon
+    /// (robot radius 0.2 + margin 0.1), 0 for `plan` (a point robot, as in the paper).
+    #[arg(long, value_parser = parse_clearance, allow_hyphen_values = true)]
+    pub clearance: Option<f64>,
+}
+
+impl PlannerFlags {
+    /// `--clearance`, else `default` ([`ROBOT_CLEARANCE`] or [`POINT_ROBOT_CLEARANCE`]).
+    pub fn clearance_or(&self, default: f64) -> f64 {
+        self.clearance.unwrap_or(default)
+    }
+
+    /// The planner configuration these flags describe, bounded by `scenario`.
+    pub fn config(&self, scenario: &Scenario, clearance: f64, warm_start: bool) -> PlannerConfig {
+        PlannerConfig {
+            algorithm: self.algorithm,
+            variant: self.variant,
+            agents: self.agents,
+            path: PathParams {
+                handles: self.handles,
+                clearance,
+                ..PathParams::default()
+            },
+            bounds: [scenario.lb, scenario.ub],
+            warm_start,
+            ..PlannerConfig::default()
+        }
+    }
+}
+
+fn parse_agents(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if n >= 4 => Ok(n),
+        _ => Err(format!("'{s}' is not an integer >= 4")),
+    }
+}
+
+fn parse_handles(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if (1..=MAX_HANDLES).contains(&n) => Ok(n),
+        _ => Err(format!("'{s}' is not an integer in 1..={MAX_HANDLES}")),
+    }
+}
+
+fn parse_clearance(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(m) if m.is_finite() && m >= 0.0 => Ok(m),
+        _ => Err(format!("'{s}' is not a finite number of metres >= 0")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Cli {
+        #[command(flatten)]
+        planner: PlannerFlags,
+    }
+
+    fn parse(extra: &[&str]) -> Result<PlannerFlags, clap::Error> {
+        Cli::try_parse_from(["plan"].iter().chain(extra)).map(|c| c.planner)
+    }
+
+    #[test]
+    fn defaults_are_the_documented_ones() {
+        let sut = parse(&[]).unwrap();
+        assert_eq!(
+            (sut.algorithm, sut.variant),
+            (Algorithm::Hybrid, Variant::Refined)
+        );
+        assert_eq!((sut.agents, sut.handles, sut.seed), (100, 3, 0));
+        assert_eq!(sut.clearance_or(ROBOT_CLEARANCE), 0.3);
+        assert_eq!(sut.clearance_or(POINT_ROBOT_CLEARANCE), 0.0);
+    }
+
+    #[test]
+    fn out_of_range_values_are_rejected_naming_the_flag() {
+        let cases: [&[&str]; 6] = [
+            &["--clearance", "-0.1"],
+            &["--clearance", "nan"],
+            &["--agents", "3"],
+            &["--handles", "0"],
+            &["--variant", "fancy"],
+            &["--algorithm", "pso"],
+        ];
+        for case in cases {
+            let err = parse(case).unwrap_err();
+            assert_eq!(err.exit_code(), 2, "{case:?}");
+            assert!(err.to_string().contains(case[0]), "{case:?}: {err}");
+        }
+    }
+
+    #[test]
+    fn the_scenario_shapes_the_config() {
+        let sut = parse(&["--handles", "5", "--clearance", "0"]).unwrap();
+        let scenario = Scenario::parse(
+            "name = \"t\"\nbounds = [-3.0, 7.0]\nstart = [0.0, 0.0]\ngoal = [1.0, 1.0]\n\
+             start_heading = 0.0\nstart_jitter = 0.0\ngoal_jitter = 0.0\n",
+            "inline",
+        )
+        .unwrap();
+        let cfg = sut.config(&scenario, sut.clearance_or(ROBOT_CLEARANCE), true);
+        assert_eq!((cfg.path.handles, cfg.path.clearance), (5, 0.0));
+        assert_eq!(cfg.bounds, [-3.0, 7.0]);
+        assert!(cfg.warm_start);
+    }
+}

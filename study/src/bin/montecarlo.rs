@@ -1,0 +1,256 @@
+//! `montecarlo`: the Monte Carlo study of issue 4 (the paper's Tables 3–4 and Figs 2–13).
+//!
+//! ```text
+//! cargo run --release --bin montecarlo -- --out docs/results          # the default study
+//! cargo run --release --bin montecarlo -- --scenario scenarios/paper-static.toml \
+//!     --trials 50 --algorithms hybrid,hho,avoa,woa,gwo,sca,refined --budget-ms 10000 --out DIR
+//! ```
+//! Without `--scenario` it runs static mode on `scenarios/paper-static.toml` and dynamic mode
+//! on `scenarios/paper-dynamic.toml` (or only the one `--mode` names). Bad flags print one
+//! line and exit with code 2; a failed run exits with 1.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+use ipc_types::scenario::Scenario;
+use planner::optim::Budget;
+use study::montecarlo::{
+    Contender, DEFAULT_REPLAN_EVALS, DEFAULT_STATIC_EVALS, DynamicParams, Mode, ModeRun,
+    StudyConfig, run_study, write_outputs,
+};
+
+/// Monte Carlo comparison of the hybrid HHO-AVOA, its five baselines and the refined hybrid.
+#[derive(Debug, Parser)]
+#[command(version, about)]
+struct Args {
+    /// Scenario file; without it, the default study on both paper scenarios.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Trials per mode (trial k: SPEC §1 start/goal draw k, seed k).
+    #[arg(long, default_value_t = 50)]
+    trials: usize,
+    /// Comma-separated: hybrid,hho,avoa,woa,gwo,sca,refined.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "hybrid,hho,avoa,woa,gwo,sca,refined"
+    )]
+    algorithms: Vec<Contender>,
+    /// Wall-time budget per plan and per replan (ms); NOT reproducible. 10000 = the paper.
+    #[arg(long, group = "budget", allow_hyphen_values = true)]
+    budget_ms: Option<f64>,
+    /// Evaluation budget per plan and per replan (default: 100000 static, 10000 dynamic).
+    #[arg(long, group = "budget")]
+    max_evals: Option<u64>,
+    /// Wall-time budget per dynamic replan (ms), overriding --budget-ms / --max-evals there.
+    #[arg(long, group = "replan", allow_hyphen_values = true)]
+    replan_budget_ms: Option<f64>,
+    /// Evaluation budget per dynamic replan, overriding --budget-ms / --max-evals there.
+    #[arg(long, group = "replan")]
+    replan_max_evals: Option<u64>,
+    /// Population size N.
+    #[arg(long, default_value_t = 100)]
+    agents: usize,
+    /// static or dynamic (default: dynamic if the scenario has [dynamics]; both without --scenario).
+    #[arg(long)]
+    mode: Option<Mode>,
+    /// Parallel work items (default: the available cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Output directory.
+    #[arg(long)]
+    out: PathBuf,
+    /// Obstacle inflation of static plans (m); 0 = the paper's point robot.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    static_clearance: f64,
+    /// Dynamic: radius of the robot disc judged for collisions (m).
+    #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
+    robot_radius: f64,
+    /// Dynamic: obstacle inflation used by the planner (m).
+    #[arg(long, default_value_t = 0.3, allow_hyphen_values = true)]
+    clearance: f64,
+    /// Dynamic: simulated time limit per trial (s).
+    #[arg(long, default_value_t = 60.0, allow_hyphen_values = true)]
+    time_limit_s: f64,
+    /// Dynamic: simulation step (s).
+    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
+    dt: f64,
+    /// Dynamic: replanning period (s); default the scenario's dynamics.period_s.
+    #[arg(long, allow_hyphen_values = true)]
+    replan_period_s: Option<f64>,
+    /// Dynamic: start every replan from a fresh uniform population (no warm start).
+    #[arg(long)]
+    cold_replans: bool,
+    /// The trial drawn in the path and convergence figures.
+    #[arg(long, default_value_t = 0)]
+    figure_trial: usize,
+}
+
+fn main() -> ExitCode {
+    let args = match Args::try_parse() {
+        Ok(a) => a,
+        Err(e) if !e.use_stderr() => {
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            let text = e.to_string();
+            let line = text.lines().next().unwrap_or("bad arguments");
+            eprintln!("montecarlo: {}", line.trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
+    let cfg = match config(&args) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("montecarlo: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(&cfg, &args.out) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("montecarlo: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// A scenario path: as given, else relative to the workspace this binary was built in.
+fn default_scenario(file: &str) -> PathBuf {
+    let here = PathBuf::from("scenarios").join(file);
+    if here.exists() {
+        return here;
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("scenarios")
+        .join(file)
+}
+
+fn budget_ms(ms: f64, flag: &str) -> Result<Budget, String> {
+    if ms.is_finite() && ms > 0.0 {
+        Ok(Budget::Time(Duration::from_secs_f64(ms / 1e3)))
+    } else {
+        Err(format!("{flag} must be > 0, got {ms}"))
+    }
+}
+
+fn evals(n: u64, flag: &str) -> Result<Budget, String> {
+    if n > 0 {
+        Ok(Budget::Evaluations(n))
+    } else {
+        Err(format!("{flag} must be at least 1"))
+    }
+}
+
+fn config(a: &Args) -> Result<StudyConfig, String> {
+    let common = match (a.budget_ms, a.max_evals) {
+        (Some(ms), _) => Some(budget_ms(ms, "--budget-ms")?),
+        (_, Some(n)) => Some(evals(n, "--max-evals")?),
+        _ => None,
+    };
+    let replan = match (a.replan_budget_ms, a.replan_max_evals) {
+        (Some(ms), _) => Some(budget_ms(ms, "--replan-budget-ms")?),
+        (_, Some(n)) => Some(evals(n, "--replan-max-evals")?),
+        _ => None,
+    };
+    let budget = |mode: Mode| match mode {
+        Mode::Static => common.unwrap_or(Budget::Evaluations(DEFAULT_STATIC_EVALS)),
+        Mode::Dynamic => replan
+            .or(common)
+            .unwrap_or(Budget::Evaluations(DEFAULT_REPLAN_EVALS)),
+    };
+    let load = |path: &Path| Scenario::load(path).map_err(|e| e.to_string());
+    let mut runs = Vec::new();
+    let mut add = |mode: Mode, path: PathBuf, scenario: Scenario| {
+        runs.push(ModeRun {
+            mode,
+            scenario_file: path.display().to_string(),
+            scenario,
+            budget: budget(mode),
+        });
+    };
+    match &a.scenario {
+        Some(path) => {
+            let scn = load(path)?;
+            let mode = a.mode.unwrap_or(if scn.is_dynamic() {
+                Mode::Dynamic
+            } else {
+                Mode::Static
+            });
+            add(mode, path.clone(), scn);
+        }
+        None => {
+            for (mode, file) in [
+                (Mode::Static, "paper-static.toml"),
+                (Mode::Dynamic, "paper-dynamic.toml"),
+            ] {
+                if a.mode.is_none_or(|m| m == mode) {
+                    let path = default_scenario(file);
+                    let scn = load(&path)?;
+                    add(mode, path, scn);
+                }
+            }
+        }
+    }
+    let jobs = a.jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+    });
+    let cfg = StudyConfig {
+        runs,
+        trials: a.trials,
+        contenders: a.algorithms.clone(),
+        agents: a.agents,
+        static_clearance: a.static_clearance,
+        dynamic: DynamicParams {
+            robot_radius: a.robot_radius,
+            clearance: a.clearance,
+            time_limit_s: a.time_limit_s,
+            dt: a.dt,
+            replan_period_s: a.replan_period_s,
+            warm_start: !a.cold_replans,
+        },
+        jobs,
+        figure_trial: a.figure_trial,
+    };
+    cfg.validate().map_err(|e| e.to_string())?;
+    Ok(cfg)
+}
+
+fn run(cfg: &StudyConfig, out: &Path) -> Result<(), String> {
+    let t0 = Instant::now();
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = ProgressBar::new(0);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} trials ({eta} left)",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let mut on_done = |done: usize, total: usize| {
+        if let Some(b) = &bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        }
+    };
+    let study = run_study(cfg, &mut on_done).map_err(|e| e.to_string())?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    write_outputs(&study, out, Some(wall)).map_err(|e| e.to_string())?;
+    let rows: usize = study.modes.iter().map(|m| m.records.len()).sum();
+    eprintln!(
+        "montecarlo: {rows} rows, {} mode(s), {wall:.1} s; wrote {}",
+        study.modes.len(),
+        out.display()
+    );
+    Ok(())
+}

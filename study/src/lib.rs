@@ -1,0 +1,15 @@
+//! The paper's Monte Carlo comparison, measured against the exact shortest path: what the
+//! `montecarlo` command runs. It starts no process and touches no IPC: every trial drives the
+//! pure libraries (`planner`, the `robot-sim` and `obstacle-feed` libraries) on a simulated
+//! clock.
+//!
+//! - [`trial`]: the start/goal draw of trial `k` (SPEC §1);
+//! - [`montecarlo`]: configuration, static and dynamic trials, the runner, records, summaries,
+//!   the report and its figures;
+//! - [`stats`]: the Wilcoxon rank-sum test as MATLAB's `ranksum` (SPEC §7);
+//! - [`plots`]: the SVG figures (paths, convergence, box plots, mean ± std).
+
+pub mod montecarlo;
+pub mod plots;
+pub mod stats;
+pub mod trial;

@@ -1,0 +1,98 @@
+//! `launch`: start obstacle-feed, planner-daemon and robot-sim, show a live status line,
+//! and print a summary when the robot reaches its goal.
+//!
+//! ```text
+//! cargo run --release --bin launch -- [--scenario FILE] [--budget-ms MS] [--seed K] [--timeout-s S] [--json]
+//! ```
+//! Exit 0 when the goal was reached, 1 otherwise (timeout, a crashed daemon, a start-up
+//! failure), 2 for bad flags.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+use clap::Parser;
+use ipc_types::scenario::Scenario;
+use tools::launch::{default_scenario, print_human, run};
+use tools::proc::refresh_daemons;
+use tools::system::SystemConfig;
+
+/// Launch the three daemons locally and drive the robot to its goal.
+#[derive(Debug, Parser)]
+#[command(version, about)]
+struct Args {
+    /// Scenario file (default: scenarios/paper-dynamic.toml).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Planner time budget per replan (ms, > 0).
+    #[arg(long, default_value_t = 50.0, value_parser = positive, allow_hyphen_values = true)]
+    budget_ms: f64,
+    /// Seed of the obstacle motion and of the planner.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Give up after this many seconds (> 0).
+    #[arg(long, default_value_t = 120.0, value_parser = positive, allow_hyphen_values = true)]
+    timeout_s: f64,
+    /// Service namespace (default: the scenario's name).
+    #[arg(long)]
+    namespace: Option<String>,
+    /// iceoryx2 prefix (domain); default: $REPLAN_IOX2_PREFIX or iceoryx2's own.
+    #[arg(long)]
+    iox_prefix: Option<String>,
+    /// Echo the daemons' logs.
+    #[arg(long)]
+    verbose: bool,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+fn positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("'{s}' is not a number > 0")),
+    }
+}
+
+fn main() -> ExitCode {
+    let args = match Args::try_parse() {
+        Ok(args) => args,
+        Err(e) => return node_runtime::cli::flag_error("launch", &e),
+    };
+    let scenario_path = args.scenario.clone().unwrap_or_else(default_scenario);
+    let scenario = match Scenario::load(&scenario_path) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("launch: error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    refresh_daemons();
+    let scenario_path = scenario_path.canonicalize().unwrap_or(scenario_path);
+    let mut cfg = SystemConfig::new(
+        scenario_path,
+        args.namespace.as_deref().unwrap_or(&scenario.name),
+    );
+    cfg.prefix = args.iox_prefix.clone();
+    cfg.seed = args.seed;
+    cfg.budget_ms = args.budget_ms;
+    cfg.echo = args.verbose;
+    match run(&cfg, Duration::from_secs_f64(args.timeout_s), !args.json) {
+        Ok(summary) => {
+            if args.json {
+                println!("{}", serde_json::to_string(&summary).unwrap_or_default());
+            } else {
+                print_human(&summary);
+            }
+            if summary.reached {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
+        Err(e) => {
+            eprintln!("launch: error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}

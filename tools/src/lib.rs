@@ -1,0 +1,15 @@
+//! What users run around the system, and the process supervision those tools share:
+//!
+//! - [`proc`]: child processes under a guard (killed and reaped on drop), bounded waits;
+//! - [`system`]: the three daemons as children of one namespace and iceoryx2 domain;
+//! - [`observer`]: a subscriber to every topic of a namespace, recording what it sees;
+//! - [`launch`]: one trip of the system, a live line and a summary;
+//! - [`soak`]: latency, resources and collisions under obstacle churn;
+//! - [`hop`]: one IPC hop alone (ping-pong over the daemons' own transport).
+
+pub mod hop;
+pub mod launch;
+pub mod observer;
+pub mod proc;
+pub mod soak;
+pub mod system;
