@@ -28,16 +28,22 @@ pub mod world;
 pub use goal::Goal;
 pub use header::{FUTURE_TOLERANCE_NS, Header, SeqEvent, SeqTracker, now_ns};
 pub use message::{CapacityError, Message, MessageError, MessageErrorKind};
-pub use obstacles::{MAX_OBSTACLES, OBSTACLES_DYNAMIC, ObstacleSnapshot, ObstacleWire};
+pub use obstacles::{
+    MAX_OBSTACLES, MAX_SPEED_BOUND_MPS, OBSTACLES_DYNAMIC, ObstacleSnapshot, ObstacleWire,
+};
 pub use path::{
     ALGORITHM_AVOA, ALGORITHM_EXACT, ALGORITHM_GWO, ALGORITHM_HHO, ALGORITHM_HHO_AVOA,
-    ALGORITHM_NONE, ALGORITHM_SCA, ALGORITHM_WOA, MAX_WAYPOINTS, PATH_NO_PATH, PATH_OK, PATH_STALE,
-    PATH_UNSAFE, PlannedPath, algorithm_code, algorithm_name,
+    ALGORITHM_NONE, ALGORITHM_SCA, ALGORITHM_WOA, MAX_WAYPOINTS, PATH_EVADE, PATH_NO_PATH, PATH_OK,
+    PATH_PHASE_EARLY, PATH_PHASE_FINAL, PATH_REASON_GOAL_COVERED, PATH_REASON_GOAL_WALLED_IN,
+    PATH_REASON_NONE, PATH_REASON_NOT_FOUND, PATH_REASON_STALE, PATH_REASON_START_COVERED,
+    PATH_REASON_THREATENED, PATH_STALE, PATH_STANDOFF, PATH_UNSAFE, PlannedPath, algorithm_code,
+    algorithm_name, path_is_followable, path_reason_name, path_status_name,
 };
 pub use robot_state::{
-    NO_SEQ, PoseWire, ROBOT_COLLIDING, ROBOT_REACHED, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE,
-    ROBOT_STOPPED_UNSAFE, RobotState,
+    NO_SEQ, PoseWire, ROBOT_COLLIDING, ROBOT_EVADING, ROBOT_REACHED, ROBOT_SAFETY_SLOW,
+    ROBOT_SAFETY_STOP, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE, ROBOT_STOPPED_UNSAFE,
+    ROBOT_WAITING, RobotState,
 };
 pub use scenario::{Dynamics, STATIC_PERIOD_S, Scenario, ScenarioError};
 pub use service::{ServiceNameError, service_name, validate_namespace};
-pub use world::{Disc, Point2, Pose2};
+pub use world::{Disc, MovingDisc, Point2, Pose2};

@@ -96,6 +96,20 @@ pub enum MessageError {
         /// The value.
         value: u32,
     },
+    /// A number lies outside the range this field allows (see the field's documentation).
+    #[error("{field}[{index}] = {value} is outside [{lo}, {hi}]")]
+    OutOfRange {
+        /// The field.
+        field: &'static str,
+        /// Index into the array, 0 for scalars.
+        index: usize,
+        /// The value.
+        value: f64,
+        /// Smallest allowed value.
+        lo: f64,
+        /// Largest allowed value.
+        hi: f64,
+    },
     /// A path reported as followable has fewer than two waypoints.
     #[error("status OK with {count} waypoints (need at least 2)")]
     TooFewWaypoints {
@@ -145,6 +159,8 @@ pub enum MessageErrorKind {
     Negative,
     /// [`MessageError::UnknownCode`].
     UnknownCode,
+    /// [`MessageError::OutOfRange`].
+    OutOfRange,
     /// [`MessageError::TooFewWaypoints`].
     TooFewWaypoints,
     /// [`MessageError::FutureStamp`].
@@ -157,12 +173,13 @@ pub enum MessageErrorKind {
 
 impl MessageErrorKind {
     /// Every kind, in declaration order (index = `kind as usize`), for per-kind counters.
-    pub const ALL: [MessageErrorKind; 9] = [
+    pub const ALL: [MessageErrorKind; 10] = [
         Self::CountAboveCapacity,
         Self::NonFinite,
         Self::NonPositiveRadius,
         Self::Negative,
         Self::UnknownCode,
+        Self::OutOfRange,
         Self::TooFewWaypoints,
         Self::FutureStamp,
         Self::Duplicate,
@@ -177,6 +194,7 @@ impl MessageErrorKind {
             Self::NonPositiveRadius => "non_positive_radius",
             Self::Negative => "negative",
             Self::UnknownCode => "unknown_code",
+            Self::OutOfRange => "out_of_range",
             Self::TooFewWaypoints => "too_few_waypoints",
             Self::FutureStamp => "future_stamp",
             Self::Duplicate => "duplicate",
@@ -194,6 +212,7 @@ impl MessageError {
             Self::NonPositiveRadius { .. } => MessageErrorKind::NonPositiveRadius,
             Self::Negative { .. } => MessageErrorKind::Negative,
             Self::UnknownCode { .. } => MessageErrorKind::UnknownCode,
+            Self::OutOfRange { .. } => MessageErrorKind::OutOfRange,
             Self::TooFewWaypoints { .. } => MessageErrorKind::TooFewWaypoints,
             Self::FutureStamp { .. } => MessageErrorKind::FutureStamp,
             Self::Duplicate { .. } => MessageErrorKind::Duplicate,
@@ -233,6 +252,26 @@ pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<(), Messag
         return Err(MessageError::Negative { field, value });
     }
     Ok(())
+}
+
+/// `Err(OutOfRange)` unless `lo <= value <= hi` (NaN is out of every range).
+pub(crate) fn in_range(
+    field: &'static str,
+    index: usize,
+    value: f64,
+    lo: f64,
+    hi: f64,
+) -> Result<(), MessageError> {
+    if (lo..=hi).contains(&value) {
+        return Ok(());
+    }
+    Err(MessageError::OutOfRange {
+        field,
+        index,
+        value,
+        lo,
+        hi,
+    })
 }
 
 /// `Err(CountAboveCapacity)` when `count > capacity`.
@@ -280,5 +319,10 @@ mod tests {
         assert!(non_negative("d", f64::INFINITY).is_ok());
         assert!(count_fits("count", 65, 64).is_err());
         assert!(count_fits("count", 64, 64).is_ok());
+        assert!(in_range("v", 0, 1.0, 0.0, 1.0).is_ok());
+        assert_eq!(
+            in_range("v", 3, f64::NAN, 0.0, 1.0).unwrap_err().kind(),
+            MessageErrorKind::OutOfRange
+        );
     }
 }

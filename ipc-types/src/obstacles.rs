@@ -4,7 +4,9 @@
 //! read by the planner (and the simulator, which judges collisions on it).
 //!
 //! Wire layout (`#[repr(C)]`, little-endian x86-64/aarch64, no implicit padding,
-//! type name `"replan::ObstacleSnapshot"`, 1568 bytes, alignment 8):
+//! type name `"replan::ObstacleSnapshot.v2"`, 2600 bytes, alignment 8). Version 2 added the
+//! velocities and the speed bound; a peer of version 1 (`"replan::ObstacleSnapshot"`, 1568
+//! bytes) fails to connect (`IncompatibleTypes`) instead of misreading.
 //!
 //! | offset | field | C type | unit / meaning |
 //! |---|---|---|---|
@@ -12,27 +14,34 @@
 //! | 8 | `header.stamp_ns` | `uint64_t` | `CLOCK_MONOTONIC` ns when the set was taken |
 //! | 16 | `count` | `uint32_t` | obstacles in use, ≤ 64 (receivers clamp) |
 //! | 20 | `flags` | `uint32_t` | bit 0 [`OBSTACLES_DYNAMIC`]: the obstacles move |
-//! | 24 | `period_s` | `double` | s between updates (0 = static) |
-//! | 32 | `obstacles[64]` | `ObstacleWire` | `{ double x, y, r; }` m, world frame, 24 bytes each |
+//! | 24 | `period_s` | `double` | s between updates (0 = static), ≤ 3600 |
+//! | 32 | `speed_bound_mps` | `double` | no obstacle moves faster than this (m/s), 0 ..= [`MAX_SPEED_BOUND_MPS`]; 0 for a static set |
+//! | 40 | `obstacles[64]` | `ObstacleWire` | `{ double x, y, r, vx, vy; }` m and m/s, world frame, 40 bytes each |
+//!
+//! `vx, vy` is the obstacle's velocity estimate (the feed: its last step over the period).
+//! A source that cannot estimate velocities sends 0 with a speed bound: receivers then
+//! assume the obstacle may move anywhere within the bound. Each speed `|v|` is at most
+//! `speed_bound_mps` (plus rounding).
 //!
 //! ```c
 //! typedef struct { uint64_t seq; uint64_t stamp_ns; } ReplanHeader;           /* "replan::Header" */
-//! typedef struct { double x, y, r; } ReplanObstacleWire;                      /* "replan::ObstacleWire" */
+//! typedef struct { double x, y, r, vx, vy; } ReplanObstacleWire;              /* "replan::ObstacleWire.v2" */
 //! typedef struct {
 //!     ReplanHeader header; uint32_t count; uint32_t flags; double period_s;
-//!     ReplanObstacleWire obstacles[64];
-//! } ReplanObstacleSnapshot;                                                   /* "replan::ObstacleSnapshot" */
+//!     double speed_bound_mps; ReplanObstacleWire obstacles[64];
+//! } ReplanObstacleSnapshot;                                                   /* "replan::ObstacleSnapshot.v2" */
 //! ```
-//! A receiver rejects a snapshot whose `count` exceeds 64, any non-finite coordinate or
-//! radius, a radius ≤ 0, a negative or non-finite `period_s`, unknown flag bits, or a stamp in
-//! its future ([`ObstacleSnapshot::validate`]).
+//! A receiver rejects a snapshot whose `count` exceeds 64, any non-finite coordinate, radius
+//! or velocity, a radius ≤ 0, a negative or non-finite `period_s`, a speed bound outside
+//! `0 ..= MAX_SPEED_BOUND_MPS`, a speed above the bound, unknown flag bits, or a stamp in its
+//! future ([`ObstacleSnapshot::validate`]).
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
 use crate::header::{FUTURE_TOLERANCE_NS, Header};
 use crate::message::{self, CapacityError, Message, MessageError};
-use crate::world::Disc;
+use crate::world::{Disc, MovingDisc};
 
 /// Capacity of [`ObstacleSnapshot::obstacles`].
 pub const MAX_OBSTACLES: usize = 64;
@@ -43,12 +52,19 @@ pub const OBSTACLES_DYNAMIC: u32 = 1 << 0;
 /// Every flag bit this version knows.
 pub const OBSTACLES_KNOWN_FLAGS: u32 = OBSTACLES_DYNAMIC;
 
-/// One circular obstacle on the wire: centre and radius (m).
+/// The largest speed bound a snapshot may carry (m/s): faster than anything a ground robot
+/// shares its floor with; a larger value is a unit error (mm/s, km/h) or garbage.
+pub const MAX_SPEED_BOUND_MPS: f64 = 50.0;
+
+/// Rounding allowed when an obstacle's speed is compared with the bound (m/s).
+const SPEED_TOLERANCE_MPS: f64 = 1e-9;
+
+/// One circular obstacle on the wire: centre and radius (m), velocity estimate (m/s).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
-    type_name("replan::ObstacleWire")
+    type_name("replan::ObstacleWire.v2")
 )]
 #[repr(C)]
 pub struct ObstacleWire {
@@ -58,14 +74,26 @@ pub struct ObstacleWire {
     pub y: f64,
     /// Radius (m), > 0.
     pub r: f64,
+    /// Velocity estimate x (m/s); 0 when unknown.
+    pub vx: f64,
+    /// Velocity estimate y (m/s); 0 when unknown.
+    pub vy: f64,
 }
 
 impl From<Disc> for ObstacleWire {
     fn from(d: Disc) -> Self {
+        MovingDisc::still(d).into()
+    }
+}
+
+impl From<MovingDisc> for ObstacleWire {
+    fn from(m: MovingDisc) -> Self {
         Self {
-            x: d.x,
-            y: d.y,
-            r: d.r,
+            x: m.disc.x,
+            y: m.disc.y,
+            r: m.disc.r,
+            vx: m.vx,
+            vy: m.vy,
         }
     }
 }
@@ -76,12 +104,18 @@ impl From<ObstacleWire> for Disc {
     }
 }
 
+impl From<ObstacleWire> for MovingDisc {
+    fn from(o: ObstacleWire) -> Self {
+        MovingDisc::new(Disc::new(o.x, o.y, o.r), o.vx, o.vy)
+    }
+}
+
 /// The current obstacle set.
 #[derive(Debug, Clone, Copy)]
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
-    type_name("replan::ObstacleSnapshot")
+    type_name("replan::ObstacleSnapshot.v2")
 )]
 #[repr(C)]
 pub struct ObstacleSnapshot {
@@ -93,12 +127,14 @@ pub struct ObstacleSnapshot {
     pub flags: u32,
     /// Seconds between updates; 0 for a static set.
     pub period_s: f64,
+    /// No obstacle moves faster than this (m/s); 0 for a static set.
+    pub speed_bound_mps: f64,
     /// The obstacles; only the first `count` are meaningful.
     pub obstacles: [ObstacleWire; MAX_OBSTACLES],
 }
 
-const _: () = assert!(core::mem::size_of::<ObstacleSnapshot>() == 1568);
-const _: () = assert!(core::mem::size_of::<ObstacleWire>() == 24);
+const _: () = assert!(core::mem::size_of::<ObstacleSnapshot>() == 2600);
+const _: () = assert!(core::mem::size_of::<ObstacleWire>() == 40);
 
 impl Default for ObstacleSnapshot {
     fn default() -> Self {
@@ -107,6 +143,7 @@ impl Default for ObstacleSnapshot {
             count: 0,
             flags: 0,
             period_s: 0.0,
+            speed_bound_mps: 0.0,
             obstacles: [ObstacleWire::default(); MAX_OBSTACLES],
         }
     }
@@ -123,26 +160,47 @@ impl ObstacleSnapshot {
         Ok(sut)
     }
 
-    /// Replaces the obstacles (the rest of the array is zeroed).
+    /// Replaces the obstacles, at rest (the rest of the array is zeroed).
     pub fn set_obstacles(&mut self, obstacles: &[Disc]) -> Result<(), CapacityError> {
-        if obstacles.len() > MAX_OBSTACLES {
+        self.set(
+            obstacles.iter().copied().map(ObstacleWire::from),
+            obstacles.len(),
+        )
+    }
+
+    /// Replaces the obstacles with their velocities (the rest of the array is zeroed).
+    pub fn set_moving(&mut self, obstacles: &[MovingDisc]) -> Result<(), CapacityError> {
+        self.set(
+            obstacles.iter().copied().map(ObstacleWire::from),
+            obstacles.len(),
+        )
+    }
+
+    fn set(
+        &mut self,
+        wires: impl Iterator<Item = ObstacleWire>,
+        len: usize,
+    ) -> Result<(), CapacityError> {
+        if len > MAX_OBSTACLES {
             return Err(CapacityError {
                 what: "obstacles",
-                len: obstacles.len(),
+                len,
                 capacity: MAX_OBSTACLES,
             });
         }
         self.obstacles = [ObstacleWire::default(); MAX_OBSTACLES];
-        for (slot, d) in self.obstacles.iter_mut().zip(obstacles) {
-            *slot = (*d).into();
+        for (slot, w) in self.obstacles.iter_mut().zip(wires) {
+            *slot = w;
         }
-        self.count = obstacles.len() as u32;
+        self.count = len as u32;
         Ok(())
     }
 
-    /// Marks the set as moving every `period_s` seconds.
-    pub fn with_period(mut self, period_s: f64) -> Self {
+    /// Marks the set as moving every `period_s` seconds, no obstacle faster than
+    /// `speed_bound_mps`.
+    pub fn with_motion(mut self, period_s: f64, speed_bound_mps: f64) -> Self {
         self.period_s = period_s;
+        self.speed_bound_mps = speed_bound_mps;
         self.flags |= OBSTACLES_DYNAMIC;
         self
     }
@@ -155,6 +213,11 @@ impl ObstacleSnapshot {
     /// The obstacles in use as world discs.
     pub fn discs(&self) -> impl ExactSizeIterator<Item = Disc> + '_ {
         self.as_slice().iter().map(|&o| Disc::from(o))
+    }
+
+    /// The obstacles in use with their velocity estimates.
+    pub fn moving(&self) -> impl ExactSizeIterator<Item = MovingDisc> + '_ {
+        self.as_slice().iter().map(|&o| MovingDisc::from(o))
     }
 
     /// True when [`OBSTACLES_DYNAMIC`] is set.
@@ -186,12 +249,17 @@ impl Message for ObstacleSnapshot {
         }
         message::finite("period_s", &[self.period_s])?;
         message::non_negative("period_s", self.period_s)?;
+        message::finite("speed_bound_mps", &[self.speed_bound_mps])?;
+        message::in_range(
+            "speed_bound_mps",
+            0,
+            self.speed_bound_mps,
+            0.0,
+            MAX_SPEED_BOUND_MPS,
+        )?;
         for (index, o) in self.as_slice().iter().enumerate() {
-            if !(o.x.is_finite() && o.y.is_finite() && o.r.is_finite()) {
-                let value = [o.x, o.y, o.r]
-                    .into_iter()
-                    .find(|v| !v.is_finite())
-                    .unwrap_or(o.x);
+            let values = [o.x, o.y, o.r, o.vx, o.vy];
+            if let Some(&value) = values.iter().find(|v| !v.is_finite()) {
                 return Err(MessageError::NonFinite {
                     field: "obstacles",
                     index,
@@ -205,6 +273,13 @@ impl Message for ObstacleSnapshot {
                     value: o.r,
                 });
             }
+            message::in_range(
+                "obstacles.speed",
+                index,
+                o.vx.hypot(o.vy),
+                0.0,
+                self.speed_bound_mps + SPEED_TOLERANCE_MPS,
+            )?;
         }
         Ok(())
     }
@@ -238,15 +313,18 @@ mod tests {
 
     #[test]
     fn layout_is_the_documented_one() {
-        assert_eq!(size_of::<ObstacleSnapshot>(), 1568);
+        assert_eq!(size_of::<ObstacleSnapshot>(), 2600);
         assert_eq!(align_of::<ObstacleSnapshot>(), 8);
-        assert_eq!(size_of::<ObstacleWire>(), 24);
+        assert_eq!(size_of::<ObstacleWire>(), 40);
         assert_eq!(offset_of!(ObstacleSnapshot, header), 0);
         assert_eq!(offset_of!(ObstacleSnapshot, count), 16);
         assert_eq!(offset_of!(ObstacleSnapshot, flags), 20);
         assert_eq!(offset_of!(ObstacleSnapshot, period_s), 24);
-        assert_eq!(offset_of!(ObstacleSnapshot, obstacles), 32);
+        assert_eq!(offset_of!(ObstacleSnapshot, speed_bound_mps), 32);
+        assert_eq!(offset_of!(ObstacleSnapshot, obstacles), 40);
         assert_eq!(offset_of!(ObstacleWire, r), 16);
+        assert_eq!(offset_of!(ObstacleWire, vx), 24);
+        assert_eq!(offset_of!(ObstacleWire, vy), 32);
     }
 
     #[test]
@@ -294,14 +372,18 @@ mod tests {
     #[test]
     fn validate_accepts_a_good_snapshot_and_a_dynamic_one() {
         assert!(valid().validate(1_000).is_ok());
-        let dynamic = valid().with_period(0.2);
+        let mut dynamic = valid().with_motion(0.2, 0.5);
         assert!(dynamic.is_dynamic());
         assert!(dynamic.validate(1_000).is_ok());
+        dynamic.obstacles[1].vx = 0.3;
+        dynamic.obstacles[1].vy = -0.4;
+        assert!(dynamic.validate(1_000).is_ok());
+        assert_eq!(dynamic.moving().nth(1).unwrap().speed(), 0.5);
     }
 
     #[test]
     fn validate_rejects_bad_obstacles() {
-        let cases: [Case; 7] = [
+        let cases: [Case; 11] = [
             (|s| s.obstacles[1].x = f64::NAN, MessageErrorKind::NonFinite),
             (
                 |s| s.obstacles[2].y = f64::NEG_INFINITY,
@@ -321,6 +403,14 @@ mod tests {
             ),
             (|s| s.period_s = -0.2, MessageErrorKind::Negative),
             (|s| s.flags = 0x80, MessageErrorKind::UnknownCode),
+            (
+                |s| s.obstacles[1].vy = f64::NAN,
+                MessageErrorKind::NonFinite,
+            ),
+            // A speed above the bound (0 for this static set), a bound that is absurd.
+            (|s| s.obstacles[0].vx = 0.1, MessageErrorKind::OutOfRange),
+            (|s| s.speed_bound_mps = -0.5, MessageErrorKind::OutOfRange),
+            (|s| s.speed_bound_mps = 1e3, MessageErrorKind::OutOfRange),
         ];
         for (mutate, kind) in cases {
             let mut sut = valid();

@@ -4,8 +4,10 @@
 //! monitors. It names its inputs (`obstacles_*`, `state_*`, `goal_seq`) so a receiver can
 //! measure end-to-end latency and tell which world the path was planned for.
 //!
-//! Wire layout (`#[repr(C)]`, no implicit padding, type name `"replan::PlannedPath"`,
-//! 2184 bytes, alignment 8):
+//! Wire layout (`#[repr(C)]`, no implicit padding, type name `"replan::PlannedPath.v2"`,
+//! 2192 bytes, alignment 8). Version 2 added `phase`, `reason` and the statuses
+//! [`PATH_STANDOFF`] and [`PATH_EVADE`]; a peer of version 1 (`"replan::PlannedPath"`, 2184
+//! bytes) fails to connect instead of misreading.
 //!
 //! | offset | field | C type | unit / meaning |
 //! |---|---|---|---|
@@ -19,15 +21,22 @@
 //! | 80 | `min_clearance_m` | `double` | smallest clearance to the *inflated* obstacles, m (< 0: penetrates) |
 //! | 88 | `planning_ns`, `budget_ns` | `uint64_t` ×2 | time spent planning / the budget, ns |
 //! | 104 | `evals`, `iterations` | `uint64_t` ×2 | objective evaluations / optimizer iterations |
-//! | 120 | `status` | `uint32_t` | [`PATH_OK`] 0, [`PATH_UNSAFE`] 1, [`PATH_NO_PATH`] 2, [`PATH_STALE`] 3 (re-published last path: no fresh obstacles) |
+//! | 120 | `status` | `uint32_t` | [`PATH_OK`] 0, [`PATH_UNSAFE`] 1, [`PATH_NO_PATH`] 2, [`PATH_STALE`] 3, [`PATH_STANDOFF`] 4, [`PATH_EVADE`] 5 |
 //! | 124 | `algorithm` | `uint32_t` | `ALGORITHM_*` code, see [`algorithm_name`] |
 //! | 128 | `count` | `uint32_t` | waypoints in use, ≤ 128 (receivers clamp) |
-//! | 132 | `_pad` | `uint32_t` | 0 |
-//! | 136 | `waypoints[128]` | `double[128][2]` | `{x, y}` m, start first, goal last |
+//! | 132 | `phase` | `uint32_t` | [`PATH_PHASE_FINAL`] 0: the answer at the end of the budget; [`PATH_PHASE_EARLY`] 1: a safe path published at once because the snapshot invalidated the current one, a final one follows |
+//! | 136 | `reason` | `uint32_t` | why the status is what it is, `PATH_REASON_*` (0 for OK) |
+//! | 140 | `_pad` | `uint32_t` | 0 |
+//! | 144 | `waypoints[128]` | `double[128][2]` | `{x, y}` m, start first, goal (or standoff / evasion point) last |
+//!
+//! A controller follows a path whose status is followable ([`path_is_followable`]: OK,
+//! STANDOFF or EVADE), whose `goal_seq` is its goal and whose stamp is fresh; at the end of a
+//! STANDOFF path it waits (the goal is covered, the planner sends the rest when it clears).
 //!
 //! A receiver rejects a path whose `count` exceeds 128, a non-finite waypoint, a NaN or negative
-//! cost/length/duration, a NaN clearance, an unknown status or algorithm, status OK with fewer
-//! than 2 waypoints, or any of its three stamps in its future ([`PlannedPath::validate`]).
+//! cost/length/duration, a NaN clearance, an unknown status, phase, reason or algorithm, a
+//! followable status with fewer than 2 waypoints, or any of its three stamps in its future
+//! ([`PlannedPath::validate`]).
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
@@ -49,6 +58,65 @@ pub const PATH_NO_PATH: u32 = 2;
 /// The planner has had no fresh obstacle snapshot for its stale age: the last path is
 /// re-published with this status, and must not be followed.
 pub const PATH_STALE: u32 = 3;
+/// The goal (or the only way to it) is covered by an obstacle: the path leads, collision-free,
+/// to the reachable free point nearest the goal, at a standoff; follow it and wait there.
+pub const PATH_STANDOFF: u32 = 4;
+/// An obstacle's predicted region will reach the robot where it stands (stopped, waiting or
+/// at its goal): the path leads, collision-free, to the nearby point with the best predicted
+/// clearance; follow it.
+pub const PATH_EVADE: u32 = 5;
+/// The largest known status.
+const PATH_STATUS_MAX: u32 = PATH_EVADE;
+
+/// True for the statuses a controller follows: OK, STANDOFF and EVADE.
+pub const fn path_is_followable(status: u32) -> bool {
+    matches!(status, PATH_OK | PATH_STANDOFF | PATH_EVADE)
+}
+
+/// [`PlannedPath::phase`]: the answer at the end of the planning budget.
+pub const PATH_PHASE_FINAL: u32 = 0;
+/// [`PlannedPath::phase`]: a safe path published early (within a few ms of the snapshot)
+/// because the snapshot invalidated the current path; the final one follows.
+pub const PATH_PHASE_EARLY: u32 = 1;
+
+/// [`PlannedPath::reason`]: nothing to explain (status OK).
+pub const PATH_REASON_NONE: u32 = 0;
+/// The goal lies inside an (inflated) obstacle.
+pub const PATH_REASON_GOAL_COVERED: u32 = 1;
+/// No collision-free path to the goal exists among the obstacles (exact solver).
+pub const PATH_REASON_GOAL_WALLED_IN: u32 = 2;
+/// The start (the robot) lies inside an obstacle (not merely inside the margin).
+pub const PATH_REASON_START_COVERED: u32 = 3;
+/// A collision-free path exists, but the planner found none within its budget.
+pub const PATH_REASON_NOT_FOUND: u32 = 4;
+/// No fresh obstacle snapshot (status STALE).
+pub const PATH_REASON_STALE: u32 = 5;
+/// An obstacle's predicted region will reach the robot (status EVADE).
+pub const PATH_REASON_THREATENED: u32 = 6;
+/// The largest known reason.
+const PATH_REASON_MAX: u32 = PATH_REASON_THREATENED;
+
+const PATH_REASON_NAMES: [&str; 7] = [
+    "none",
+    "goal_covered",
+    "goal_walled_in",
+    "start_covered",
+    "not_found",
+    "stale",
+    "threatened",
+];
+
+/// The snake_case name of a `PATH_REASON_*` code (`None` for an unknown code).
+pub fn path_reason_name(reason: u32) -> Option<&'static str> {
+    PATH_REASON_NAMES.get(reason as usize).copied()
+}
+
+const PATH_STATUS_NAMES: [&str; 6] = ["OK", "UNSAFE", "NO_PATH", "STALE", "STANDOFF", "EVADE"];
+
+/// The name of a `PATH_*` status (`None` for an unknown code).
+pub fn path_status_name(status: u32) -> Option<&'static str> {
+    PATH_STATUS_NAMES.get(status as usize).copied()
+}
 
 /// No optimizer ran (e.g. `PATH_NO_PATH` decided up front).
 pub const ALGORITHM_NONE: u32 = 0;
@@ -89,7 +157,7 @@ pub fn algorithm_code(name: &str) -> Option<u32> {
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
-    type_name("replan::PlannedPath")
+    type_name("replan::PlannedPath.v2")
 )]
 #[repr(C)]
 pub struct PlannedPath {
@@ -128,13 +196,17 @@ pub struct PlannedPath {
     pub algorithm: u32,
     /// Waypoints in use (clamped to [`MAX_WAYPOINTS`] on read).
     pub count: u32,
+    /// `PATH_PHASE_*` code: final (end of the budget) or early.
+    pub phase: u32,
+    /// `PATH_REASON_*` code: why the status is what it is.
+    pub reason: u32,
     /// Explicit padding, 0.
     pub _pad: u32,
     /// Waypoints `[x, y]` (m), start first, goal last; only the first `count` are meaningful.
     pub waypoints: [[f64; 2]; MAX_WAYPOINTS],
 }
 
-const _: () = assert!(core::mem::size_of::<PlannedPath>() == 2184);
+const _: () = assert!(core::mem::size_of::<PlannedPath>() == 2192);
 
 impl Default for PlannedPath {
     fn default() -> Self {
@@ -156,6 +228,8 @@ impl Default for PlannedPath {
             status: PATH_NO_PATH,
             algorithm: ALGORITHM_NONE,
             count: 0,
+            phase: PATH_PHASE_FINAL,
+            reason: PATH_REASON_NONE,
             _pad: 0,
             waypoints: [[0.0; 2]; MAX_WAYPOINTS],
         }
@@ -215,11 +289,14 @@ impl Message for PlannedPath {
         Header::check_stamp("obstacles_stamp_ns", self.obstacles_stamp_ns, now_ns, tol)?;
         Header::check_stamp("state_stamp_ns", self.state_stamp_ns, now_ns, tol)?;
         message::count_fits("count", self.count, MAX_WAYPOINTS)?;
-        if self.status > PATH_STALE {
-            return Err(MessageError::UnknownCode {
-                field: "status",
-                value: self.status,
-            });
+        for (field, value, max) in [
+            ("status", self.status, PATH_STATUS_MAX),
+            ("phase", self.phase, PATH_PHASE_EARLY),
+            ("reason", self.reason, PATH_REASON_MAX),
+        ] {
+            if value > max {
+                return Err(MessageError::UnknownCode { field, value });
+            }
         }
         if algorithm_name(self.algorithm).is_none() {
             return Err(MessageError::UnknownCode {
@@ -240,7 +317,7 @@ impl Message for PlannedPath {
                 });
             }
         }
-        if self.status == PATH_OK && self.count < 2 {
+        if path_is_followable(self.status) && self.count < 2 {
             return Err(MessageError::TooFewWaypoints { count: self.count });
         }
         Ok(())
@@ -284,7 +361,7 @@ mod tests {
 
     #[test]
     fn layout_is_the_documented_one() {
-        assert_eq!(size_of::<PlannedPath>(), 2184);
+        assert_eq!(size_of::<PlannedPath>(), 2192);
         assert_eq!(align_of::<PlannedPath>(), 8);
         let offsets = [
             offset_of!(PlannedPath, obstacles_seq),
@@ -297,12 +374,16 @@ mod tests {
             offset_of!(PlannedPath, status),
             offset_of!(PlannedPath, algorithm),
             offset_of!(PlannedPath, count),
+            offset_of!(PlannedPath, phase),
+            offset_of!(PlannedPath, reason),
             offset_of!(PlannedPath, _pad),
             offset_of!(PlannedPath, waypoints),
         ];
         assert_eq!(
             offsets,
-            [16, 32, 48, 56, 80, 88, 104, 120, 124, 128, 132, 136]
+            [
+                16, 32, 48, 56, 80, 88, 104, 120, 124, 128, 132, 136, 140, 144
+            ]
         );
     }
 
@@ -337,7 +418,7 @@ mod tests {
 
     #[test]
     fn validate_rejects_what_a_receiver_must_not_follow() {
-        let cases: [Case; 11] = [
+        let cases: [Case; 14] = [
             (
                 |s| s.waypoints[4][1] = f64::NAN,
                 MessageErrorKind::NonFinite,
@@ -356,6 +437,15 @@ mod tests {
             (|s| s.status = 9, MessageErrorKind::UnknownCode),
             (|s| s.algorithm = 99, MessageErrorKind::UnknownCode),
             (|s| s.count = 1, MessageErrorKind::TooFewWaypoints),
+            (
+                |s| {
+                    s.status = PATH_STANDOFF;
+                    s.count = 0;
+                },
+                MessageErrorKind::TooFewWaypoints,
+            ),
+            (|s| s.phase = 2, MessageErrorKind::UnknownCode),
+            (|s| s.reason = 99, MessageErrorKind::UnknownCode),
             (
                 |s| s.state_stamp_ns = u64::MAX,
                 MessageErrorKind::FutureStamp,
@@ -390,6 +480,22 @@ mod tests {
         assert_eq!(sut.status, PATH_NO_PATH);
         assert!(sut.cost.is_infinite());
         assert!(sut.validate(5).is_ok());
+    }
+
+    #[test]
+    fn status_and_reason_names_cover_every_code() {
+        for status in 0..=PATH_STATUS_MAX {
+            assert!(path_status_name(status).is_some());
+        }
+        assert_eq!(path_status_name(PATH_STATUS_MAX + 1), None);
+        for reason in 0..=PATH_REASON_MAX {
+            assert!(path_reason_name(reason).is_some());
+        }
+        assert_eq!(path_reason_name(PATH_REASON_MAX + 1), None);
+        let followable: Vec<u32> = (0..=PATH_STATUS_MAX)
+            .filter(|s| path_is_followable(*s))
+            .collect();
+        assert_eq!(followable, [PATH_OK, PATH_STANDOFF, PATH_EVADE]);
     }
 
     #[test]

@@ -3,8 +3,9 @@
 //! Published by `robot-sim`; read by the planner (odometry pose = where to plan from) and by
 //! launchers and soak monitors (ground truth, status, collisions).
 //!
-//! Wire layout (`#[repr(C)]`, no implicit padding, type name `"replan::RobotState"`,
-//! 136 bytes, alignment 8):
+//! Wire layout (`#[repr(C)]`, no implicit padding, type name `"replan::RobotState.v2"`,
+//! 136 bytes, alignment 8). Version 2 added the status bits 32 to 256; a peer of version 1
+//! (`"replan::RobotState"`) fails to connect instead of rejecting every state.
 //!
 //! | offset | field | C type | unit / meaning |
 //! |---|---|---|---|
@@ -23,9 +24,14 @@
 //!
 //! Status bits: [`ROBOT_REACHED`] = 1, [`ROBOT_STOPPED_STALE`] = 2 (path or obstacles too
 //! old), [`ROBOT_STOPPED_UNSAFE`] = 4 (the path is not collision-free), [`ROBOT_STOPPED_NO_PATH`]
-//! = 8 (no path to follow), [`ROBOT_COLLIDING`] = 16 (in collision right now). `robot-sim`
-//! sets at most one of `ROBOT_REACHED` and the `ROBOT_STOPPED_*` bits (none of them: it is
-//! following the path), plus `ROBOT_COLLIDING`. Other bits are
+//! = 8 (no path to follow), [`ROBOT_COLLIDING`] = 16 (in collision right now),
+//! [`ROBOT_WAITING`] = 32 (at the end of a standoff path, waiting for the covered goal to
+//! clear), [`ROBOT_SAFETY_SLOW`] = 64 and [`ROBOT_SAFETY_STOP`] = 128 (the reactive safety
+//! layer slowed or stopped the robot: an obstacle's predicted position is within reach of
+//! the next fraction of a second of its path), [`ROBOT_EVADING`] = 256 (following an evasive
+//! path). `robot-sim` sets at most one of `ROBOT_REACHED`, `ROBOT_WAITING` and the
+//! `ROBOT_STOPPED_*` bits (none of them: it is following the path), plus any of the others.
+//! Other bits are
 //! rejected by [`RobotState::validate`], as are non-finite poses, velocities, goal or distance,
 //! a negative distance, a NaN clearance and a stamp in the future.
 
@@ -49,12 +55,24 @@ pub const ROBOT_STOPPED_UNSAFE: u32 = 1 << 2;
 pub const ROBOT_STOPPED_NO_PATH: u32 = 1 << 3;
 /// The ground-truth disc overlaps an obstacle right now.
 pub const ROBOT_COLLIDING: u32 = 1 << 4;
+/// At the end of a standoff path: the goal is covered, the robot waits for it to clear.
+pub const ROBOT_WAITING: u32 = 1 << 5;
+/// The reactive safety layer limits the speed (an obstacle is near the path ahead).
+pub const ROBOT_SAFETY_SLOW: u32 = 1 << 6;
+/// The reactive safety layer stopped the robot (an obstacle would be within reach).
+pub const ROBOT_SAFETY_STOP: u32 = 1 << 7;
+/// Following an evasive path.
+pub const ROBOT_EVADING: u32 = 1 << 8;
 /// Every status bit this version knows.
 pub const ROBOT_KNOWN_STATUS: u32 = ROBOT_REACHED
     | ROBOT_STOPPED_STALE
     | ROBOT_STOPPED_UNSAFE
     | ROBOT_STOPPED_NO_PATH
-    | ROBOT_COLLIDING;
+    | ROBOT_COLLIDING
+    | ROBOT_WAITING
+    | ROBOT_SAFETY_SLOW
+    | ROBOT_SAFETY_STOP
+    | ROBOT_EVADING;
 
 /// A planar pose on the wire (m, m, rad).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -94,7 +112,7 @@ impl From<PoseWire> for Pose2 {
 #[cfg_attr(
     feature = "iceoryx2",
     derive(ZeroCopySend),
-    type_name("replan::RobotState")
+    type_name("replan::RobotState.v2")
 )]
 #[repr(C)]
 pub struct RobotState {

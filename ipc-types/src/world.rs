@@ -63,6 +63,40 @@ impl Disc {
     }
 }
 
+/// A circular obstacle and its velocity estimate: what a snapshot says of one obstacle.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MovingDisc {
+    /// The disc at the snapshot's stamp.
+    pub disc: Disc,
+    /// Velocity estimate, x (m/s); 0 when the source gives none.
+    pub vx: f64,
+    /// Velocity estimate, y (m/s).
+    pub vy: f64,
+}
+
+impl MovingDisc {
+    /// `disc` moving at `(vx, vy)`.
+    pub const fn new(disc: Disc, vx: f64, vy: f64) -> Self {
+        Self { disc, vx, vy }
+    }
+
+    /// `disc` at rest (no velocity estimate).
+    pub const fn still(disc: Disc) -> Self {
+        Self::new(disc, 0.0, 0.0)
+    }
+
+    /// The speed estimate (m/s).
+    pub fn speed(&self) -> f64 {
+        self.vx.hypot(self.vy)
+    }
+
+    /// Where the centre is `t` seconds after the snapshot if the velocity holds.
+    pub fn centre_at(&self, t: f64) -> Point2 {
+        Point2::new(self.disc.x + self.vx * t, self.disc.y + self.vy * t)
+    }
+}
+
 /// A planar pose: position (m) and heading (rad, world frame, counter-clockwise from +x).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Pose2 {

@@ -10,9 +10,9 @@
 use ipc_types::obstacles::OBSTACLES_KNOWN_FLAGS;
 use ipc_types::robot_state::ROBOT_KNOWN_STATUS;
 use ipc_types::{
-    FUTURE_TOLERANCE_NS, Goal, Header, MAX_OBSTACLES, MAX_WAYPOINTS, Message, NO_SEQ,
-    ObstacleSnapshot, ObstacleWire, PATH_OK, PATH_STALE, PlannedPath, Point2, PoseWire, RobotState,
-    Scenario, SeqTracker, algorithm_name,
+    FUTURE_TOLERANCE_NS, Goal, Header, MAX_OBSTACLES, MAX_SPEED_BOUND_MPS, MAX_WAYPOINTS, Message,
+    NO_SEQ, ObstacleSnapshot, ObstacleWire, PATH_EVADE, PlannedPath, Point2, PoseWire, RobotState,
+    Scenario, SeqTracker, algorithm_name, path_is_followable,
 };
 use proptest::prelude::*;
 
@@ -71,31 +71,38 @@ fn header() -> impl Strategy<Value = Header> {
 }
 
 fn snapshot() -> impl Strategy<Value = ObstacleSnapshot> {
-    let wire = (-20.0..20.0f64, -20.0..20.0f64, 0.01..3.0f64);
+    let wire = (
+        (-20.0..20.0f64, -20.0..20.0f64, 0.01..3.0f64),
+        (-0.4..0.4f64, -0.4..0.4f64),
+    );
     (
         (header(), count(MAX_OBSTACLES)),
         prop_oneof![8 => 0..=OBSTACLES_KNOWN_FLAGS, 1 => any::<u32>()],
         prop_oneof![8 => 0.0..1.0f64, 1 => hostile()],
+        prop_oneof![8 => 0.0..1.0f64, 1 => hostile()],
         prop::collection::vec(wire, MAX_OBSTACLES),
-        corruptions(MAX_OBSTACLES, 3),
+        corruptions(MAX_OBSTACLES, 5),
     )
-        .prop_map(|((header, count), flags, period_s, discs, bad)| {
-            let mut m = ObstacleSnapshot {
-                header,
-                count,
-                flags,
-                period_s,
-                ..ObstacleSnapshot::default()
-            };
-            for (slot, (x, y, r)) in m.obstacles.iter_mut().zip(discs) {
-                *slot = ObstacleWire { x, y, r };
-            }
-            for (i, field, v) in bad {
-                let o = &mut m.obstacles[i];
-                *[&mut o.x, &mut o.y, &mut o.r][field] = v;
-            }
-            m
-        })
+        .prop_map(
+            |((header, count), flags, period_s, speed_bound_mps, discs, bad)| {
+                let mut m = ObstacleSnapshot {
+                    header,
+                    count,
+                    flags,
+                    period_s,
+                    speed_bound_mps,
+                    ..ObstacleSnapshot::default()
+                };
+                for (slot, ((x, y, r), (vx, vy))) in m.obstacles.iter_mut().zip(discs) {
+                    *slot = ObstacleWire { x, y, r, vx, vy };
+                }
+                for (i, field, v) in bad {
+                    let o = &mut m.obstacles[i];
+                    *[&mut o.x, &mut o.y, &mut o.r, &mut o.vx, &mut o.vy][field] = v;
+                }
+                m
+            },
+        )
 }
 
 fn path() -> impl Strategy<Value = PlannedPath> {
@@ -111,7 +118,7 @@ fn path() -> impl Strategy<Value = PlannedPath> {
         (header(), stamp(), stamp(), ints),
         (metric(), metric(), metric(), number()),
         (
-            prop_oneof![8 => 0..=PATH_STALE, 1 => any::<u32>()],
+            prop_oneof![8 => 0..=PATH_EVADE, 1 => any::<u32>()],
             prop_oneof![8 => 0u32..8, 1 => any::<u32>()],
             count(MAX_WAYPOINTS),
         ),
@@ -318,6 +325,11 @@ proptest! {
             prop_assert!(m.header.stamp_ns <= NOW + FUTURE_TOLERANCE_NS);
             prop_assert!(m.flags & !OBSTACLES_KNOWN_FLAGS == 0);
             prop_assert!(m.period_s.is_finite() && m.period_s >= 0.0);
+            prop_assert!((0.0..=MAX_SPEED_BOUND_MPS).contains(&m.speed_bound_mps));
+            for o in m.moving() {
+                prop_assert!(finite(&[o.vx, o.vy]));
+                prop_assert!(o.speed() <= m.speed_bound_mps + 1e-9);
+            }
             for d in m.discs() {
                 prop_assert!(finite(&[d.x, d.y, d.r]) && d.r > 0.0);
             }
@@ -331,11 +343,11 @@ proptest! {
             for s in [m.header.stamp_ns, m.obstacles_stamp_ns, m.state_stamp_ns] {
                 prop_assert!(s <= NOW + FUTURE_TOLERANCE_NS);
             }
-            prop_assert!(m.status <= PATH_STALE && algorithm_name(m.algorithm).is_some());
+            prop_assert!(m.status <= PATH_EVADE && algorithm_name(m.algorithm).is_some());
             prop_assert!(not_nan(&[m.cost, m.length_m, m.duration_s, m.min_clearance_m]));
             prop_assert!(m.cost >= 0.0 && m.length_m >= 0.0 && m.duration_s >= 0.0);
             prop_assert!(m.points().all(|p: Point2| finite(&[p.x, p.y])));
-            prop_assert!(m.status != PATH_OK || m.count >= 2);
+            prop_assert!(!path_is_followable(m.status) || m.count >= 2);
         }
     }
 

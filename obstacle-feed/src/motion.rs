@@ -13,7 +13,7 @@
 use std::f64::consts::TAU;
 
 pub use ipc_types::Dynamics;
-use ipc_types::{Disc, Header, MAX_OBSTACLES, ObstacleSnapshot, Point2};
+use ipc_types::{Disc, Header, MAX_OBSTACLES, MovingDisc, ObstacleSnapshot, Point2};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -89,6 +89,8 @@ pub fn pull_back(p: Point2, home: Point2, radius: f64) -> Point2 {
 pub struct ObstacleField {
     homes: Vec<Disc>,
     current: Vec<Disc>,
+    /// Each obstacle with its last step over the period as its velocity estimate.
+    moving: Vec<MovingDisc>,
     dynamics: Option<Dynamics>,
     rng: ChaCha8Rng,
     steps: u64,
@@ -122,6 +124,7 @@ impl ObstacleField {
         Ok(Self {
             homes: homes.to_vec(),
             current: homes.to_vec(),
+            moving: homes.iter().copied().map(MovingDisc::still).collect(),
             dynamics,
             rng: ChaCha8Rng::seed_from_u64(seed),
             steps: 0,
@@ -135,11 +138,34 @@ impl ObstacleField {
         if d.max_step == 0.0 {
             return;
         }
-        for (now, home) in self.current.iter_mut().zip(&self.homes) {
+        for ((now, home), m) in self
+            .current
+            .iter_mut()
+            .zip(&self.homes)
+            .zip(&mut self.moving)
+        {
             let moved = random_step(now.centre(), d.max_step, &mut self.rng);
             let p = pull_back(moved, home.centre(), d.radius);
+            *m = MovingDisc::new(
+                Disc::new(p.x, p.y, now.r),
+                (p.x - now.x) / d.period_s,
+                (p.y - now.y) / d.period_s,
+            );
             (now.x, now.y) = (p.x, p.y);
         }
+    }
+
+    /// The obstacles now, each with its last step over the period as its velocity estimate.
+    pub fn moving(&self) -> &[MovingDisc] {
+        &self.moving
+    }
+
+    /// No obstacle of the field moves faster than this (m/s): one step is at most
+    /// `max_step` and, pulled back into the home disc, at most its diameter, per period. 0
+    /// for a static field.
+    pub fn speed_bound(&self) -> f64 {
+        self.dynamics
+            .map_or(0.0, |d| d.max_step.min(2.0 * d.radius) / d.period_s)
     }
 
     /// The obstacles now.
@@ -157,20 +183,21 @@ impl ObstacleField {
         self.dynamics
     }
 
-    /// The snapshot of the field now, under `header`; a moving field is flagged dynamic with
-    /// its period. At most [`MAX_OBSTACLES`] obstacles (the scenario and the feed's flags
-    /// keep the field within it).
+    /// The snapshot of the field now, under `header`: each obstacle with its velocity
+    /// estimate; a moving field is flagged dynamic with its period and speed bound. At most
+    /// [`MAX_OBSTACLES`] obstacles (the scenario and the feed's flags keep the field within
+    /// it).
     pub fn snapshot(&self, header: Header) -> ObstacleSnapshot {
         let mut msg = ObstacleSnapshot {
             header,
             ..ObstacleSnapshot::default()
         };
-        let discs = &self.current()[..self.current().len().min(MAX_OBSTACLES)];
-        if msg.set_obstacles(discs).is_err() {
+        let moving = &self.moving[..self.moving.len().min(MAX_OBSTACLES)];
+        if msg.set_moving(moving).is_err() {
             msg.count = 0;
         }
         match self.dynamics() {
-            Some(d) => msg.with_period(d.period_s),
+            Some(d) => msg.with_motion(d.period_s, self.speed_bound()),
             None => msg,
         }
     }

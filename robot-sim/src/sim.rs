@@ -9,7 +9,7 @@
 //!    The robot stays stopped and reached until a new goal ([`Sim::set_goal`]).
 //! 2. Otherwise it **follows** the latest path only if the path was planned for the current
 //!    goal (`goal_seq`; a path tagged [`NO_SEQ`] counts as the scenario goal 0), is fresh
-//!    (`now - header.stamp_ns <= max_path_age_ns`), has status [`PATH_OK`] and at least two
+//!    (`now - header.stamp_ns <= max_path_age_ns`), has a followable status (OK, STANDOFF, EVADE) and at least two
 //!    waypoints. The follower steers on the **odometry** pose, what a real robot knows.
 //! 3. Otherwise it **stops** (`v = w = 0`) for a [`StopReason`], checked in this order: no
 //!    path yet, a path for another goal, stale, unsafe, no path found by the planner.
@@ -20,9 +20,9 @@
 //! judged on the **truth** against the latest obstacle set with the robot's radius.
 
 use ipc_types::{
-    Disc, Header, MAX_OBSTACLES, MAX_WAYPOINTS, NO_SEQ, PATH_OK, PATH_UNSAFE, PlannedPath, Point2,
-    Pose2, ROBOT_COLLIDING, ROBOT_REACHED, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE,
-    ROBOT_STOPPED_UNSAFE, RobotState,
+    Disc, Header, MAX_OBSTACLES, MAX_WAYPOINTS, NO_SEQ, PATH_UNSAFE, PlannedPath, Point2, Pose2,
+    ROBOT_COLLIDING, ROBOT_REACHED, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE,
+    ROBOT_STOPPED_UNSAFE, RobotState, path_is_followable,
 };
 
 use crate::collision::{CollisionCounter, CollisionError};
@@ -302,7 +302,7 @@ impl Sim {
             return Err(StopReason::Stale);
         }
         match path.status {
-            PATH_OK if self.points.len() >= 2 => Ok(()),
+            s if path_is_followable(s) && self.points.len() >= 2 => Ok(()),
             PATH_UNSAFE => Err(StopReason::Unsafe),
             ipc_types::PATH_STALE => Err(StopReason::Stale),
             _ => Err(StopReason::NoPath), // PATH_NO_PATH, or OK with under two waypoints

@@ -18,7 +18,9 @@
 use ipc_types::{
     ALGORITHM_AVOA, ALGORITHM_GWO, ALGORITHM_HHO, ALGORITHM_HHO_AVOA, ALGORITHM_NONE,
     ALGORITHM_SCA, ALGORITHM_WOA, Disc, Header, MAX_WAYPOINTS, Message, MessageError, NO_SEQ,
-    ObstacleSnapshot, PATH_NO_PATH, PATH_OK, PATH_UNSAFE, PlannedPath, Point2,
+    ObstacleSnapshot, PATH_NO_PATH, PATH_OK, PATH_REASON_GOAL_COVERED, PATH_REASON_GOAL_WALLED_IN,
+    PATH_REASON_NONE, PATH_REASON_NOT_FOUND, PATH_REASON_STALE, PATH_REASON_START_COVERED,
+    PATH_UNSAFE, PlannedPath, Point2,
 };
 
 use crate::optim::Algorithm;
@@ -78,14 +80,27 @@ pub fn path_status(
     exact_length: Option<f64>,
     waypoints: &[Point2],
 ) -> u32 {
+    path_verdict(world, clearance, exact_length, waypoints).0
+}
+
+/// The `PATH_*` status of [`path_status`] and its `PATH_REASON_*`.
+pub fn path_verdict(
+    world: &World<'_>,
+    clearance: f64,
+    exact_length: Option<f64>,
+    waypoints: &[Point2],
+) -> (u32, u32) {
     let inside = |p: Point2| {
         world
             .obstacles
             .iter()
             .any(|d| d.inflated(clearance).contains(p))
     };
-    if inside(world.goal) || (exact_length.is_none() && !inside(world.start)) {
-        return PATH_NO_PATH;
+    if inside(world.goal) {
+        return (PATH_NO_PATH, PATH_REASON_GOAL_COVERED);
+    }
+    if exact_length.is_none() && !inside(world.start) {
+        return (PATH_NO_PATH, PATH_REASON_GOAL_WALLED_IN);
     }
     let finite = waypoints.iter().all(|p| p.x.is_finite() && p.y.is_finite());
     // A robot that has drifted into the margin (start closer than `clearance` to an
@@ -97,13 +112,13 @@ pub fn path_status(
     } else if start > -clearance {
         start - START_DEPTH_TOLERANCE
     } else {
-        return PATH_UNSAFE;
+        return (PATH_UNSAFE, PATH_REASON_START_COVERED);
     };
     if waypoints.len() >= 2 && finite && inflated_clearance(world, clearance, waypoints) >= allowed
     {
-        PATH_OK
+        (PATH_OK, PATH_REASON_NONE)
     } else {
-        PATH_UNSAFE
+        (PATH_UNSAFE, PATH_REASON_NOT_FOUND)
     }
 }
 
@@ -153,10 +168,11 @@ pub fn path_message(
     timing: Timing,
 ) -> PlannedPath {
     let waypoints = fit_waypoints(&plan.waypoints);
-    let status = path_status(world, clearance, plan.exact_length, &waypoints);
+    let (status, reason) = path_verdict(world, clearance, plan.exact_length, &waypoints);
     let published = inflated_clearance(world, clearance, &waypoints);
     let mut msg = base_message(header, provenance, timing);
     msg.status = status;
+    msg.reason = reason;
     msg.algorithm = algorithm_code(algorithm);
     msg.cost = non_negative_or_inf(plan.eval.cost);
     msg.length_m = non_negative_or_inf(plan.eval.length);
@@ -181,6 +197,7 @@ pub fn path_message(
 pub fn failed_message(header: Header, provenance: &Provenance, timing: Timing) -> PlannedPath {
     let mut msg = base_message(header, provenance, timing);
     msg.status = PATH_NO_PATH;
+    msg.reason = PATH_REASON_GOAL_WALLED_IN;
     msg.algorithm = ALGORITHM_NONE;
     msg
 }
@@ -191,6 +208,7 @@ pub fn stale_message(last: &PlannedPath, header: Header) -> PlannedPath {
     PlannedPath {
         header,
         status: STALE_STATUS,
+        reason: PATH_REASON_STALE,
         ..*last
     }
 }

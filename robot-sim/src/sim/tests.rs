@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::odometry::EncoderNoise;
+use ipc_types::PATH_OK;
 
 const DT: f64 = 0.02;
 const DT_NS: u64 = 20_000_000;

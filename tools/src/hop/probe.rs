@@ -74,6 +74,7 @@ impl Probe for ObstacleSnapshot {
                 x: i as f64,
                 y: 1.0,
                 r: 0.5,
+                ..ObstacleWire::default()
             };
         }
         s

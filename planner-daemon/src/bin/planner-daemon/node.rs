@@ -17,9 +17,7 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
-use ipc_types::{
-    Goal, ObstacleSnapshot, PATH_NO_PATH, PATH_OK, PATH_UNSAFE, PlannedPath, RobotState, now_ns,
-};
+use ipc_types::{Goal, ObstacleSnapshot, PlannedPath, RobotState, now_ns};
 use node_runtime::transport::{Inbox, Svc, Topic, iceoryx_config, open_node};
 use planner::Planner;
 use planner::replan::publish;
@@ -382,12 +380,6 @@ fn log_reject(rejected: &Rejected) {
 }
 
 /// The log name of a `PATH_*` status.
-pub fn status_name(status: u32) -> &'static str {
-    match status {
-        PATH_OK => "OK",
-        PATH_UNSAFE => "UNSAFE",
-        PATH_NO_PATH => "NO_PATH",
-        ipc_types::PATH_STALE => "STALE",
-        _ => "?",
-    }
+fn status_name(status: u32) -> &'static str {
+    ipc_types::path_status_name(status).unwrap_or("?")
 }

@@ -368,10 +368,12 @@ fn failed_and_stale_messages_are_never_ok() {
         PlannedPath {
             header: last.header,
             status: last.status,
+            reason: last.reason,
             ..sut
         },
         last
     );
+    assert_eq!(sut.reason, ipc_types::PATH_REASON_STALE);
     assert_eq!(sut.validate(9_000), Ok(()));
 }
 
