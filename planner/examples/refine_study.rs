@@ -15,7 +15,7 @@ use ipc_types::scenario::Scenario;
 use planner::exact::ExactSolver;
 use planner::optim::cma::{CmaScratch, polish};
 use planner::optim::local::{LocalScratch, refine};
-use planner::optim::{Objective, Rng};
+use planner::optim::{Allowance, Budget, Clock, Objective, Rng};
 use planner::path::{PathParams, PathProblem, SmoothCost};
 use rand::SeedableRng;
 
@@ -71,15 +71,8 @@ fn main() -> Result<(), Box<dyn Error>> {
             let mut fz = f.cost(&z);
             let mut rng = Rng::seed_from_u64(0);
             let mut scratch = CmaScratch::new(z.len());
-            polish(
-                f,
-                &mut z,
-                &mut fz,
-                EVALS,
-                &mut scratch,
-                &mut rng,
-                &mut || true,
-            );
+            let allowance = Allowance::new(Budget::Evaluations(EVALS), Clock::start());
+            polish(f, &mut z, &mut fz, &allowance, &mut scratch, &mut rng);
             z
         };
         println!(

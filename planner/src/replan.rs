@@ -389,9 +389,14 @@ impl Replanner {
         })
     }
 
-    /// Turns `attempt`, which took `planning`, into the message to publish under `header`,
-    /// and remembers it as the last path.
-    pub fn finish(&mut self, attempt: &Attempt, planning: Duration, header: Header) -> Cycle {
+    /// Turns `attempt` into the message to publish under `header`, and remembers it as the
+    /// last path. The planning time is the planner's own measure of its call
+    /// ([`Plan::elapsed`]; zero for a call that could not run).
+    pub fn finish(&mut self, attempt: &Attempt, header: Header) -> Cycle {
+        let planning = attempt
+            .result
+            .as_ref()
+            .map_or(Duration::ZERO, |plan| plan.elapsed);
         self.guard.record(self.inner, planning);
         let timing = Timing {
             planning_ns: u64::try_from(planning.as_nanos()).unwrap_or(u64::MAX),

@@ -8,7 +8,8 @@ use std::cell::Cell;
 
 use planner::optim::testfns::Rastrigin;
 use planner::optim::{
-    Algorithm, Budget, Hho, HhoParams, Init, Optimizer, Rng, Swarm, build, local, minimize_observed,
+    Algorithm, Allowance, Budget, Clock, Hho, HhoParams, Init, Optimizer, Rng, Swarm, build, local,
+    minimize_observed,
 };
 use rand::SeedableRng;
 
@@ -101,7 +102,7 @@ fn the_driver_loop_allocates_nothing_between_iterations() {
             k += 1;
         };
         let mut rng = Rng::seed_from_u64(2);
-        let b = Budget::Iterations(30);
+        let b = Allowance::new(Budget::Iterations(30), Clock::start());
         minimize_observed(&mut *opt, &f, Init::Uniform, 100, b, &mut rng, &mut observe);
         let extra: u64 = marks.windows(2).map(|w| w[1] - w[0]).sum();
         assert_eq!(

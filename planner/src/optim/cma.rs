@@ -13,7 +13,7 @@
 use rand::Rng as _;
 use rand_distr::StandardNormal;
 
-use super::{Objective, Rng};
+use super::{Allowance, Budget, Objective, Rng};
 
 /// Buffers and state of the polisher.
 #[derive(Debug, Clone)]
@@ -48,21 +48,20 @@ impl CmaScratch {
     }
 }
 
-/// How many evaluations pass between two calls of the `keep_going` check of [`polish`].
+/// How many evaluations pass between two clock checks of [`polish`] under a time budget.
 pub const CHECK_EVERY: u64 = 16;
 
-/// Polishes `x` (cost `fx`) with at most `max_evals` calls of `f`; returns the calls used.
-/// `x`/`fx` only change to a point at least as good (ties accepted, as the paper does).
-/// `keep_going` is asked every [`CHECK_EVERY`] evaluations (a caller's deadline, say); the
-/// polish stops when it returns false.
+/// Polishes `x` (cost `fx`) until `allowance` is used (an evaluation budget is met exactly,
+/// a time budget is checked every [`CHECK_EVERY`] evaluations, an iteration budget counts
+/// evaluations) or the step size has collapsed; returns the calls of `f` used. `x`/`fx` only
+/// change to a point at least as good (ties accepted, as the paper does).
 pub fn polish(
     f: &dyn Objective,
     x: &mut [f64],
     fx: &mut f64,
-    max_evals: u64,
+    allowance: &Allowance,
     s: &mut CmaScratch,
     rng: &mut Rng,
-    keep_going: &mut dyn FnMut() -> bool,
 ) -> u64 {
     let d = s.d;
     if x.len() != d || f.dim() != d || d == 0 {
@@ -91,9 +90,14 @@ pub fn polish(
     }
     s.pc.iter_mut().for_each(|v| *v = 0.0);
 
+    let max_evals = match allowance.budget() {
+        Budget::Evaluations(e) => e,
+        Budget::Iterations(t) => t as u64,
+        Budget::Time(_) => u64::MAX,
+    };
     let mut evals = 0;
     while evals < max_evals && sigma > s.min_sigma * range {
-        if evals % CHECK_EVERY == 0 && !keep_going() {
+        if evals % CHECK_EVERY == 0 && allowance.exhausted(evals) {
             break;
         }
         for zj in s.z.iter_mut() {
@@ -179,7 +183,12 @@ mod tests {
     use rand::SeedableRng;
 
     use super::*;
+    use crate::optim::Clock;
     use crate::optim::testfns::{Rosenbrock, Sphere};
+
+    fn evals(n: u64) -> Allowance {
+        Allowance::new(Budget::Evaluations(n), Clock::start())
+    }
 
     #[test]
     fn polish_solves_rosenbrock_valley() {
@@ -189,7 +198,7 @@ mod tests {
         let mut s = CmaScratch::new(6);
         s.initial_sigma = 0.05;
         let mut rng = Rng::seed_from_u64(1);
-        let used = polish(&f, &mut x, &mut fx, 60_000, &mut s, &mut rng, &mut || true);
+        let used = polish(&f, &mut x, &mut fx, &evals(60_000), &mut s, &mut rng);
         assert!(used <= 60_000);
         assert!(fx < 1e-8, "rosenbrock 6-D after {used} evals: {fx}");
     }
@@ -203,7 +212,7 @@ mod tests {
         let mut s = CmaScratch::new(6);
         let mut rng = Rng::seed_from_u64(2);
         assert_eq!(
-            polish(&f, &mut x, &mut fx, 37, &mut s, &mut rng, &mut || true),
+            polish(&f, &mut x, &mut fx, &evals(37), &mut s, &mut rng),
             37
         );
         assert!(fx <= before);
@@ -221,10 +230,9 @@ mod tests {
                 &f,
                 &mut x,
                 &mut fx,
-                2000,
+                &evals(2000),
                 &mut s,
                 &mut Rng::seed_from_u64(seed),
-                &mut || true,
             );
             (x, fx)
         };
@@ -233,27 +241,21 @@ mod tests {
     }
 
     #[test]
-    fn polish_stops_when_told() {
+    fn polish_stops_when_its_time_is_up() {
         let f = Sphere::shifted(6, 3.0);
         let mut x = vec![0.5; 6];
         let mut fx = f.cost(&x);
         let mut s = CmaScratch::new(6);
-        let mut checks = 0;
-        let mut stop_after_two = || {
-            checks += 1;
-            checks <= 2
-        };
         let mut rng = Rng::seed_from_u64(3);
-        let used = polish(
-            &f,
-            &mut x,
-            &mut fx,
-            10_000,
-            &mut s,
-            &mut rng,
-            &mut stop_after_two,
+        let none = Allowance::new(Budget::Time(std::time::Duration::ZERO), Clock::start());
+        assert_eq!(polish(&f, &mut x, &mut fx, &none, &mut s, &mut rng), 0);
+        let hour = Allowance::new(
+            Budget::Time(std::time::Duration::from_secs(3600)),
+            Clock::start(),
         );
-        assert_eq!(used, 2 * CHECK_EVERY);
+        let used = polish(&f, &mut x, &mut fx, &hour, &mut s, &mut rng);
+        // Not the clock: the step size collapsed on the sphere.
+        assert!(used > 0 && fx < 1e-12, "{used} {fx}");
     }
 
     #[test]

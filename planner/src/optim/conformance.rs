@@ -43,7 +43,7 @@ pub(crate) fn bounds_kept(make: Make) {
         steps += 1;
     };
     let mut opt = make();
-    let b = Budget::Iterations(60);
+    let b = Allowance::new(Budget::Iterations(60), Clock::start());
     let out = minimize_observed(
         &mut *opt,
         &f,
@@ -71,7 +71,7 @@ pub(crate) fn best_never_rises(make: Make) {
         last = s.eval.best_f();
     };
     let mut opt = make();
-    let b = Budget::Iterations(80);
+    let b = Allowance::new(Budget::Iterations(80), Clock::start());
     let out = minimize_observed(
         &mut *opt,
         &f,

@@ -1,27 +1,16 @@
-//! The driver: places the population, owns the budget, the progress `tau`, the clock and
-//! the convergence curve, and hands back an [`Outcome`] ready for a warm start.
+//! The driver: places the population, spends an [`Allowance`] (the progress `tau`, the stop
+//! rule), records the convergence curve, and hands back an [`Outcome`] ready for a warm start.
 //!
-//! Stop rule: BEFORE each iteration the driver checks the budget and stops once it is used
-//! (`t >= T`, `evals >= max_evals`, or `elapsed >= budget`). An iteration that has started
-//! always finishes, so an evaluation or time budget may be overshot by at most one
-//! iteration (its evaluations, or its duration); an iteration budget is met exactly.
-//! Optimizers whose `init` evaluates (SCA) spend those evaluations before the first check.
+//! Stop rule: BEFORE each iteration the driver asks the allowance and stops once it is used
+//! (`t >= T`, `evals >= max_evals`, or the time is up). An iteration that has started always
+//! finishes, so an evaluation or time budget may be overshot by at most one iteration (its
+//! evaluations, or its duration); an iteration budget is met exactly. Optimizers whose `init`
+//! evaluates (SCA) spend those evaluations before the first check.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
+use super::budget::{Allowance, Budget, Clock};
 use super::{Objective, Optimizer, Rng, Swarm};
-
-/// When to stop, and how progress `tau` in [0, 1) is measured.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Budget {
-    /// `T` iterations; `tau = t / T`. Reproducible from the seed.
-    Iterations(usize),
-    /// At least this many objective calls; `tau = evals / max_evals`. Reproducible.
-    Evaluations(u64),
-    /// Wall-clock budget (the paper's 10 s); `tau = elapsed / budget`, read once at the top
-    /// of each iteration. Not reproducible.
-    Time(Duration),
-}
 
 /// Which budget ended the run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,7 +37,7 @@ pub enum Init<'a> {
 /// Best-so-far after one iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConvergencePoint {
-    /// Time since the run started, in milliseconds.
+    /// Time since the clock started (the planning call's), in milliseconds.
     pub elapsed_ms: f64,
     /// Objective calls so far.
     pub evals: u64,
@@ -78,7 +67,7 @@ pub struct Outcome {
     pub stop: StopReason,
 }
 
-/// Run `opt` on `f` with `agents` agents until `budget` is used.
+/// Run `opt` on `f` with `agents` agents until `budget` is used (on a clock of its own).
 pub fn minimize(
     opt: &mut dyn Optimizer,
     f: &dyn Objective,
@@ -87,47 +76,58 @@ pub fn minimize(
     budget: Budget,
     rng: &mut Rng,
 ) -> Outcome {
-    minimize_observed(opt, f, init, agents, budget, rng, &mut |_| {})
+    let allowance = Allowance::new(budget, Clock::start());
+    minimize_observed(opt, f, init, agents, allowance, rng, &mut |_| {})
 }
 
-/// [`minimize`], calling `observe` with the swarm after every iteration.
+/// Run `opt` on `f` with `agents` agents until `allowance` is used: the planner's call, on
+/// the planning call's clock.
+pub fn minimize_within(
+    opt: &mut dyn Optimizer,
+    f: &dyn Objective,
+    init: Init,
+    agents: usize,
+    allowance: Allowance,
+    rng: &mut Rng,
+) -> Outcome {
+    minimize_observed(opt, f, init, agents, allowance, rng, &mut |_| {})
+}
+
+/// [`minimize_within`], calling `observe` with the swarm after every iteration.
 pub fn minimize_observed(
     opt: &mut dyn Optimizer,
     f: &dyn Objective,
     init: Init,
     agents: usize,
-    budget: Budget,
+    allowance: Allowance,
     rng: &mut Rng,
     observe: &mut dyn FnMut(&Swarm),
 ) -> Outcome {
-    let start = Instant::now();
+    let clock = allowance.clock();
+    let from = clock.elapsed();
     let mut s = Swarm::new(f, agents);
     place(&mut s, init, rng);
     opt.init(&mut s, f, rng);
-    let mut convergence = Vec::with_capacity(match budget {
+    let mut convergence = Vec::with_capacity(match allowance.budget() {
         Budget::Iterations(t) => t.min(1 << 16),
         Budget::Evaluations(m) => (m / s.n as u64 + 2).min(1 << 16) as usize,
         Budget::Time(_) => 4096,
     });
-    let stop = loop {
-        let elapsed = start.elapsed();
-        let (t, evals) = (s.t, s.eval.evals());
-        s.tau = match budget {
-            Budget::Iterations(max) if t >= max => break StopReason::Iterations,
-            Budget::Evaluations(max) if evals >= max => break StopReason::Evaluations,
-            Budget::Time(max) if elapsed >= max => break StopReason::Time,
-            Budget::Iterations(max) => t as f64 / max as f64,
-            Budget::Evaluations(max) => evals as f64 / max as f64,
-            Budget::Time(max) => elapsed.as_secs_f64() / max.as_secs_f64(),
-        };
+    while let Some(tau) = allowance.progress(s.t, s.eval.evals()) {
+        s.tau = tau;
         opt.step(&mut s, f, rng);
         s.t += 1;
         convergence.push(ConvergencePoint {
-            elapsed_ms: start.elapsed().as_secs_f64() * 1e3,
+            elapsed_ms: clock.elapsed().as_secs_f64() * 1e3,
             evals: s.eval.evals(),
             best: s.eval.best_f(),
         });
         observe(&s);
+    }
+    let stop = match allowance.budget() {
+        Budget::Iterations(_) => StopReason::Iterations,
+        Budget::Evaluations(_) => StopReason::Evaluations,
+        Budget::Time(_) => StopReason::Time,
     };
     s.clamp_all();
     if s.eval.has_best() {
@@ -139,7 +139,7 @@ pub fn minimize_observed(
         best_f: s.eval.best_f(),
         evals: s.eval.evals(),
         iterations: s.t,
-        elapsed: start.elapsed(),
+        elapsed: clock.elapsed().saturating_sub(from),
         convergence,
         population: s
             .x
@@ -185,7 +185,7 @@ mod tests {
             &f,
             Init::Uniform,
             5,
-            Budget::Iterations(4),
+            Allowance::new(Budget::Iterations(4), Clock::start()),
             &mut rng,
             &mut obs,
         );
@@ -197,7 +197,7 @@ mod tests {
             &f,
             Init::Uniform,
             5,
-            Budget::Evaluations(20),
+            Allowance::new(Budget::Evaluations(20), Clock::start()),
             &mut rng,
             &mut obs,
         );

@@ -2,9 +2,10 @@
 //!
 //! Every optimizer is an [`Optimizer`]: `init` resets its memories, `step` performs ONE
 //! iteration of the original MATLAB loop on a [`Swarm`] and cannot fail. The driver
-//! [`minimize`] owns everything else: the budget ([`Budget`]), the progress `tau` that
-//! replaces every `t/T` of the papers, the clock (it is the only code here that reads it),
-//! the convergence curve and the warm start ([`Init::Population`]). The six algorithms are
+//! [`minimize`] owns everything else: the budget ([`Budget`], spent as an [`Allowance`] on the
+//! planning call's [`Clock`], the only code here that reads the time), the progress `tau`
+//! that replaces every `t/T` of the papers, the convergence curve and the warm start
+//! ([`Init::Population`]). The six algorithms are
 //! [`Hho`], [`Avoa`], [`HhoAvoa`] (the hybrid), [`Woa`], [`Gwo`] and [`Sca`]; [`build`]
 //! makes any of them with the paper's parameters, and [`local::refine`] polishes one point.
 //!
@@ -27,6 +28,7 @@
 
 mod algorithm;
 pub mod avoa;
+mod budget;
 pub mod cma;
 #[cfg(test)]
 mod conformance;
@@ -43,8 +45,9 @@ pub mod woa;
 
 pub use algorithm::{Algorithm, ParamError, UnknownAlgorithm, build};
 pub use avoa::{Avoa, AvoaParams};
+pub use budget::{Allowance, Budget, Clock};
 pub use driver::{
-    Budget, ConvergencePoint, Init, Outcome, StopReason, minimize, minimize_observed,
+    ConvergencePoint, Init, Outcome, StopReason, minimize, minimize_observed, minimize_within,
 };
 pub use gwo::{Gwo, GwoParams};
 pub use hho::{Hho, HhoParams};

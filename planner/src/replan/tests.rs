@@ -7,7 +7,8 @@ use crate::path::PathParams;
 use crate::plan::{PlannerConfig, Variant};
 use crate::replan::publish::STALE_STATUS;
 
-const BUDGET: Budget = Budget::Time(Duration::from_millis(15));
+/// An evaluation budget: what these tests check must not depend on the machine's speed.
+const BUDGET: Budget = Budget::Evaluations(3_000);
 const NOW: u64 = 1_000_000_000;
 
 fn replanner() -> Replanner {
@@ -63,7 +64,7 @@ fn state(seq: u64, x: f64, y: f64, status: u32, goal_seq: u64) -> RobotState {
 
 fn cycle(sut: &mut Replanner, seq: u64) -> Cycle {
     let attempt = sut.plan().expect("planning expected");
-    sut.finish(&attempt, Duration::from_millis(10), header(seq))
+    sut.finish(&attempt, header(seq))
 }
 
 #[test]
@@ -78,7 +79,8 @@ fn nothing_is_planned_before_a_snapshot_then_from_the_start() {
         (c.msg.state_seq, c.msg.goal_seq, c.msg.obstacles_seq),
         (NO_SEQ, 0, 0)
     );
-    assert_eq!(c.msg.budget_ns, 15_000_000);
+    assert_eq!(c.msg.budget_ns, 0, "no time budget");
+    assert_eq!(c.msg.evals, 3_000);
     assert_eq!(c.msg.status, PATH_OK);
 }
 

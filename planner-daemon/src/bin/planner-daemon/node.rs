@@ -12,7 +12,7 @@
 //! first missed deadline of an outage cleans up dead nodes and re-publishes the last path as
 //! stale ([`ipc_types::PATH_STALE`]) so the robot stops; SIGINT/SIGTERM end the loop.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use anyhow::Context;
 use iceoryx2::prelude::*;
@@ -266,24 +266,22 @@ impl Daemon<'_> {
             }
             None => self.log.idle = false,
         }
-        let t0 = Instant::now();
         let Some(attempt) = self.replanner.plan() else {
             return;
         };
-        let planning = t0.elapsed();
         if let Err(e) = &attempt.result {
             warn!("planning failed: {e:#}");
         }
         let header = self.paths.next_header();
-        let cycle = self.replanner.finish(&attempt, planning, header);
-        self.log_cycle(&cycle, planning);
+        let cycle = self.replanner.finish(&attempt, header);
+        self.log_cycle(&cycle);
         self.send(&cycle.msg);
     }
 
-    fn log_cycle(&mut self, cycle: &Cycle, planning: Duration) {
+    fn log_cycle(&mut self, cycle: &Cycle) {
         let msg = &cycle.msg;
         let status = status_name(msg.status);
-        let planning_ms = planning.as_secs_f64() * 1e3;
+        let planning_ms = msg.planning_ns as f64 / 1e6;
         debug!(
             alg = ipc_types::algorithm_name(msg.algorithm).unwrap_or("?"),
             evals = msg.evals,
