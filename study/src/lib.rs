@@ -4,11 +4,13 @@
 //! clock.
 //!
 //! - [`trial`]: the start/goal draw of trial `k` (SPEC §1);
+//! - [`closed_loop`]: the three daemons' pure cores on a simulated clock;
 //! - [`montecarlo`]: configuration, static and dynamic trials, the runner, records, summaries,
 //!   the report and its figures;
 //! - [`stats`]: the Wilcoxon rank-sum test as MATLAB's `ranksum` (SPEC §7);
 //! - [`plots`]: the SVG figures (paths, convergence, box plots, mean ± std).
 
+pub mod closed_loop;
 pub mod montecarlo;
 pub mod plots;
 pub mod stats;

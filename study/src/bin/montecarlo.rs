@@ -214,6 +214,7 @@ fn config(a: &Args) -> Result<StudyConfig, String> {
             dt: a.dt,
             replan_period_s: a.replan_period_s,
             warm_start: !a.cold_replans,
+            ..DynamicParams::default()
         },
         jobs,
         figure_trial: a.figure_trial,

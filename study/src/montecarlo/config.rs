@@ -157,11 +157,20 @@ pub struct DynamicParams {
     pub replan_period_s: Option<f64>,
     /// Start every replan from the previous final population (SPEC §4); `false`: cold replans.
     pub warm_start: bool,
+    /// Time from a snapshot to the publication of the path planned on it (s): the planner
+    /// daemon's budget (its default, 50 ms), which the study spends in evaluations instead.
+    pub latency_s: f64,
+    /// The robot stops when its path is older than this many obstacle periods (robot-sim's
+    /// `--stale-periods`).
+    pub stale_periods: f64,
+    /// The planner daemon's motion margin (`--motion-periods`).
+    pub motion_periods: f64,
 }
 
 impl Default for DynamicParams {
     /// Robot radius 0.2 m, planner clearance 0.3 m, 60 s limit, dt 20 ms, replan every
-    /// period with warm start.
+    /// period with warm start, the daemons' defaults for latency (50 ms), staleness (3
+    /// periods) and motion margin (1.5 periods).
     fn default() -> Self {
         Self {
             robot_radius: 0.2,
@@ -170,6 +179,9 @@ impl Default for DynamicParams {
             dt: 0.02,
             replan_period_s: None,
             warm_start: true,
+            latency_s: 0.05,
+            stale_periods: 3.0,
+            motion_periods: 1.5,
         }
     }
 }

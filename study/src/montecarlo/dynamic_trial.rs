@@ -1,24 +1,24 @@
 //! Dynamic mode: one simulated closed loop per trial, reproducible from the trial index.
 //!
-//! The clock is simulated: step `i` is time `i·dt`, nothing reads the wall clock for a
-//! decision (only `elapsed_ms` is measured, for the record). At every step, in this order:
-//! the obstacles take their SPEC §6 step when a motion period has passed (`ObstacleField`
-//! seeded with k); the planner (warm start on unless switched off, the mode's budget) replans from the robot's
-//! ground-truth position to the goal when a replanning period has passed (at once: planning
-//! takes no simulated time); the pure-pursuit follower gives a command along the latest path;
-//! `reached` ends the trial; otherwise the DWMR moves by the exact arc for `dt` and the robot
-//! disc is judged against the obstacles (entries into contact are collisions). A trial also
-//! ends unreached at the time limit. Periods are whole numbers of steps (rounded).
+//! The trial runs the daemons' own pure cores in a [`ClosedLoop`]: the feed's obstacle
+//! field (seeded with k), the planner daemon's [`Replanner`] (warm start, motion margin,
+//! publish rules; the mode's evaluation budget, published `latency` after the snapshot) and
+//! the simulator's [`Sim`] (follower, stop rules, collisions on the ground truth for a disc of
+//! the robot's radius), on a simulated clock of `dt` ticks. Nothing reads the wall clock for a
+//! decision (only `elapsed_ms` is measured, for the record). A trial ends when the simulator
+//! reports the goal reached, or unreached at the time limit. Periods are whole ticks.
 
-use crate::trial::TrialDraw;
 use ipc_types::{Point2, Pose2};
 use obstacle_feed::{Dynamics, ObstacleField};
-use planner::plan::{PlanError, World};
-use robot_sim::{CollisionCounter, DiffDrive, Follower, FollowerParams};
+use planner::PlanError;
+use planner::replan::Replanner;
+use robot_sim::{Motion, Sim, SimParams};
 
 use super::config::{DynamicParams, Mode};
 use super::record::{FigureData, TrialOutput, TrialRecord};
 use super::static_trial::{TrialSetup, planner};
+use crate::closed_loop::{ClosedLoop, LoopTiming};
+use crate::trial::TrialDraw;
 
 /// Why a dynamic trial could not run.
 #[derive(Debug, thiserror::Error)]
@@ -31,8 +31,8 @@ pub enum DynamicError {
     Setup(String),
 }
 
-/// Replanning period used when neither the flag nor the scenario gives one (s).
-const FALLBACK_PERIOD_S: f64 = 0.2;
+/// Obstacle period used when the scenario gives none (s): the feed's heartbeat.
+const FALLBACK_PERIOD_S: f64 = ipc_types::STATIC_PERIOD_S;
 
 /// What is kept of a trial's first replan.
 struct FirstPlan {
@@ -54,80 +54,68 @@ pub fn run_dynamic(
         radius: d.radius,
         max_step: d.max_step,
     });
-    let mut field =
+    let field =
         ObstacleField::new(&scn.obstacles, dynamics, k as u64).map_err(|e| setup_err(&e))?;
-    let drive = DiffDrive::default();
-    let mut follower =
-        Follower::new(FollowerParams::default(), drive).map_err(|e| setup_err(&e))?;
-    let mut judge = CollisionCounter::new(params.robot_radius).map_err(|e| setup_err(&e))?;
-    let mut planner = planner(setup, params.clearance, params.warm_start, k as u64)?;
-
-    let steps_of = |period: f64| ((period / params.dt).round() as u64).max(1);
-    let motion_steps = steps_of(dynamics.map_or(FALLBACK_PERIOD_S, |d| d.period_s));
-    let replan_steps = steps_of(
-        params
-            .replan_period_s
-            .or(dynamics.map(|d| d.period_s))
-            .unwrap_or(FALLBACK_PERIOD_S),
-    );
-    let max_steps = (params.time_limit_s / params.dt).ceil() as u64;
-
+    let period_s = params
+        .replan_period_s
+        .or(dynamics.map(|d| d.period_s))
+        .unwrap_or(FALLBACK_PERIOD_S);
+    let period_ticks = ((period_s / params.dt).round() as u64).max(1);
     let (start, goal) = scn.trial_endpoints(k as u64, params.clearance);
-    let mut pose = Pose2::new(start.x, start.y, scn.start_heading);
-    judge.update(pose, field.current());
+    let sim_params = SimParams {
+        robot_radius: params.robot_radius,
+        max_path_age_ns: (params.stale_periods * period_s * 1e9) as u64,
+        ..SimParams::default()
+    };
+    let pose = Pose2::new(start.x, start.y, scn.start_heading);
+    let sim = Sim::new(sim_params, pose, goal).map_err(|e| setup_err(&e))?;
+    let replanner = Replanner::new(
+        planner(setup, params.clearance, params.warm_start, k as u64)?,
+        setup.budget,
+        start,
+        goal,
+    )
+    .with_motion_periods(params.motion_periods);
+    let timing = LoopTiming {
+        dt: params.dt,
+        period_ticks,
+        latency_ns: (params.latency_s * 1e9) as u64,
+    };
+    let mut run = ClosedLoop::new(field, replanner, sim, timing);
+
+    let max_ticks = (params.time_limit_s / params.dt).ceil() as u64;
     let mut trajectory = setup.keep_figure.then(|| vec![start]);
-    let mut path: Vec<Point2> = Vec::new();
-    let (mut driven, mut replans, mut evals, mut iterations) = (0.0, 0u64, 0u64, 0u64);
+    let (mut replans, mut evals, mut iterations) = (0u64, 0u64, 0u64);
     let mut elapsed_ms = 0.0;
     let mut first: Option<FirstPlan> = None;
-    let mut reached = false;
-    let mut step = 0u64;
-    while step < max_steps {
-        if step > 0 && step.is_multiple_of(motion_steps) {
-            field.step();
-        }
-        if step.is_multiple_of(replan_steps) {
-            let world = World {
-                start: pose.position(),
-                goal,
-                obstacles: field.current(),
-            };
-            let plan = planner.plan(&world, setup.budget)?;
+    while run.ticks() < max_ticks && run.sim().motion() != Motion::Reached {
+        if let Some(cycle) = run.step() {
             replans += 1;
-            evals += plan.evals;
-            iterations += plan.iterations as u64;
-            elapsed_ms += plan.elapsed.as_secs_f64() * 1e3;
+            evals += cycle.msg.evals;
+            iterations += cycle.msg.iterations;
+            elapsed_ms += cycle.msg.planning_ns as f64 / 1e6;
             if first.is_none() {
-                let curve = if setup.keep_figure {
-                    plan.convergence
-                        .iter()
-                        .map(|c| (c.evals as f64, c.best))
-                        .collect()
-                } else {
-                    Vec::new()
-                };
                 first = Some(FirstPlan {
-                    cost: plan.eval.cost,
-                    exact_length: plan.exact_length,
-                    convergence: curve,
+                    cost: cycle.msg.cost,
+                    exact_length: cycle.plan.as_ref().and_then(|p| p.exact_length),
+                    convergence: match (&cycle.plan, setup.keep_figure) {
+                        (Some(p), true) => p
+                            .convergence
+                            .iter()
+                            .map(|c| (c.evals as f64, c.best))
+                            .collect(),
+                        _ => Vec::new(),
+                    },
                 });
             }
-            path = plan.waypoints;
         }
-        let cmd = follower.command(pose, &path, params.dt);
-        if cmd.reached {
-            reached = true;
-            break;
-        }
-        pose = drive.step(pose, cmd.v, cmd.w, params.dt);
-        driven += cmd.v.abs() * params.dt;
-        judge.update(pose, field.current());
         if let Some(t) = trajectory.as_mut() {
-            t.push(pose.position());
+            t.push(run.sim().truth().position());
         }
-        step += 1;
     }
-    let time = step as f64 * params.dt;
+    let reached = run.sim().motion() == Motion::Reached;
+    // The tick that reached the goal moved the robot there: it counts.
+    let time = run.ticks() as f64 * params.dt;
     let FirstPlan {
         cost,
         exact_length,
@@ -137,7 +125,10 @@ pub fn run_dynamic(
         exact_length: None,
         convergence: Vec::new(),
     });
+    let judge = run.sim().collisions();
     let collisions = judge.collisions();
+    let driven = run.sim().distance();
+    let end: Point2 = run.sim().truth().position();
     let record = TrialRecord {
         mode: Mode::Dynamic,
         contender: setup.contender,
@@ -153,7 +144,7 @@ pub fn run_dynamic(
         min_clearance: judge.min_clearance(),
         collisions,
         reached: Some(reached),
-        goal_distance: Some(pose.position().dist(goal)),
+        goal_distance: Some(end.dist(goal)),
         replans,
         evals,
         iterations,
@@ -164,7 +155,7 @@ pub fn run_dynamic(
     let figure = trajectory.map(|path| FigureData {
         path,
         convergence,
-        obstacles: field.current().to_vec(),
+        obstacles: run.field().current().to_vec(),
         end_time_s: time,
     });
     Ok(TrialOutput { record, figure })
