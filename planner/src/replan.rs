@@ -1,125 +1,99 @@
-//! What the planner daemon knows and decides, without IPC, logging or the clock: the last good
-//! snapshot, robot state and goal (every received message validated and sequence-checked),
-//! whether to plan now (not while the robot reports the current goal reached, not during an
-//! obstacle outage), the planning call itself (on the budget less a [`DeadlineGuard`] learnt
-//! from recent overshoots), and the facts the daemon logs (reject counts,
-//! unsafe streaks, planning-time summaries).
+//! What the planner daemon knows and decides, without IPC, logging or the clock.
+//!
+//! The [`Replanner`] keeps the last good snapshot (obstacles with their velocity estimates
+//! and speed bound), robot state and goal — every received message validated and
+//! sequence-checked — and on each new snapshot decides what to plan ([`Intent`]):
+//!
+//! - **evade** when the robot stands still (stopped, waiting, at its goal) and an obstacle's
+//!   predicted region reaches it within the evasion horizon: the straight path to the nearby
+//!   point with the best predicted clearance ([`target::evasion`]), status `PATH_EVADE`;
+//! - **stand off** when the goal lies inside an inflated obstacle or is walled in: a plan to
+//!   the reachable free point nearest the goal, status `PATH_STANDOFF`; the robot waits at its
+//!   end, and the next snapshot that frees the goal plans to the goal again;
+//! - **the goal** otherwise — and nothing at all while the robot reports the goal reached and
+//!   nothing threatens it.
+//!
+//! A snapshot that makes the current path unsafe first gets an **early** path
+//! ([`Replanner::plan_early`]: the warm-started population's best on a small evaluation
+//! budget, `PATH_PHASE_EARLY`), then the full plan at the end of the budget. The planning
+//! call runs on the budget less a [`DeadlineGuard`] learnt from recent overshoots. The
+//! facts the daemon logs (reject counts, unsafe streaks, planning-time summaries, escapes
+//! that were impossible) are kept here too.
+
+mod attempt;
+mod decide;
+mod facts;
+mod guard;
+mod motion;
+pub mod predict;
+pub mod publish;
+pub mod target;
+#[cfg(test)]
+mod tests;
 
 use std::time::Duration;
 
 use ipc_types::{
-    Disc, Goal, Header, Message, MessageError, MessageErrorKind, ObstacleSnapshot, PATH_OK,
-    PlannedPath, Point2, ROBOT_REACHED, RobotState, SeqEvent, SeqTracker,
+    Goal, Header, Message, MessageError, MovingDisc, ObstacleSnapshot, PlannedPath, Point2, Pose2,
+    RobotState, SeqEvent, SeqTracker, path_is_followable,
 };
 
-use crate::optim::Budget;
-use crate::plan::{Plan, PlanError, Planner, World};
+pub use attempt::{Attempt, Intent};
+pub use facts::{OVERRUN_SLACK, PlanTimes, Rejected, Rejects, Stream, Summary};
 pub use guard::DeadlineGuard;
 pub use motion::MotionMargin;
-use publish::{Provenance, Timing};
+pub use predict::{Model, Prediction};
 
-/// Planning slower than the budget by more than this is an overrun (WARN).
-pub const OVERRUN_SLACK: Duration = Duration::from_millis(5);
+use crate::optim::Budget;
+use crate::plan::Planner;
+use target::Agility;
 
 /// Two goal positions closer than this (m) are the same goal.
 const SAME_GOAL: f64 = 1e-9;
 
-/// The three streams the daemon receives.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Stream {
-    /// `ObstacleSnapshot`.
-    Obstacles,
-    /// `RobotState`.
-    RobotState,
-    /// `Goal`.
-    Goal,
-}
-
-impl Stream {
-    /// The topic name, for logs.
-    pub fn name(self) -> &'static str {
-        match self {
-            Stream::Obstacles => "obstacles",
-            Stream::RobotState => "robot_state",
-            Stream::Goal => "goal",
-        }
-    }
-}
-
-/// A rejected message: why, and how many of that kind on that stream so far (1 = first).
+/// How the replanner reacts to moving obstacles; the daemon's flags and the study set it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rejected {
-    /// The stream.
-    pub stream: Stream,
-    /// Why.
-    pub error: MessageError,
-    /// Rejects of this kind on this stream so far, this one included.
-    pub count: u64,
+pub struct ReplanConfig {
+    /// How obstacle regions are predicted.
+    pub model: Model,
+    /// The largest growth of a predicted region (m).
+    pub cap: f64,
+    /// Path samples the robot reaches within this time are checked against the obstacles'
+    /// predicted regions at their arrival times (s); 0: the still-world cost.
+    pub horizon_s: f64,
+    /// Time from a snapshot to the robot's start on the path planned on it (s): the
+    /// planning budget of a time-budgeted daemon; what the study simulates.
+    pub latency_s: f64,
+    /// A standing robot evades when a region reaches it within this horizon (s); 0: never.
+    pub evade_horizon_s: f64,
+    /// The robot's cruise speed and turn rate (evasion arrival times).
+    pub agility: Agility,
+    /// A standoff point keeps this much more than the clearance and the evasion reach
+    /// (the speed bound times the evasion horizon) from every obstacle (m).
+    pub standoff_margin: f64,
+    /// Grow obstacles by this many periods of their recent step ([`MotionMargin`]).
+    pub motion_periods: f64,
+    /// Evaluations of an early path ([`Replanner::plan_early`]); 0: no early paths.
+    pub early_evals: u64,
 }
 
-/// Reject counters per stream and per [`MessageErrorKind`].
-#[derive(Debug, Clone, Default)]
-pub struct Rejects {
-    counts: [[u64; MessageErrorKind::ALL.len()]; 3],
-}
-
-impl Rejects {
-    /// Counts one reject; returns the new count for its stream and kind.
-    pub fn record(&mut self, stream: Stream, kind: MessageErrorKind) -> u64 {
-        let slot = &mut self.counts[stream as usize][kind as usize];
-        *slot += 1;
-        *slot
-    }
-
-    /// All rejects so far.
-    pub fn total(&self) -> u64 {
-        self.counts.iter().flatten().sum()
-    }
-}
-
-/// Planning times since the last summary.
-#[derive(Debug, Clone, Default)]
-pub struct PlanTimes {
-    ms: Vec<f64>,
-    overruns: u64,
-}
-
-/// One summary window.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Summary {
-    /// Planning cycles.
-    pub replans: usize,
-    /// Median planning time (ms).
-    pub p50_ms: f64,
-    /// Longest planning time (ms).
-    pub max_ms: f64,
-    /// Cycles over budget + [`OVERRUN_SLACK`].
-    pub overruns: u64,
-}
-
-impl PlanTimes {
-    /// Records one cycle; returns true when it overran a time budget.
-    pub fn record(&mut self, planning: Duration, budget: Budget) -> bool {
-        self.ms.push(planning.as_secs_f64() * 1e3);
-        let overrun = matches!(budget, Budget::Time(b) if planning > b + OVERRUN_SLACK);
-        self.overruns += u64::from(overrun);
-        overrun
-    }
-
-    /// The window's summary (`None` without cycles), and a new window.
-    pub fn take(&mut self) -> Option<Summary> {
-        let mut ms = std::mem::take(&mut self.ms);
-        let overruns = std::mem::take(&mut self.overruns);
-        if ms.is_empty() {
-            return None;
+impl Default for ReplanConfig {
+    /// Bound model capped at 0.5 m, a time-aware horizon of 0.6 s (three periods of the
+    /// paper's 0.2 s) with 50 ms of latency, evasion over 0.6 s, the paper's DWMR (0.5 m/s,
+    /// 3 rad/s), standoff margin 0.1 m, motion margin 1.5 periods, early paths of 300
+    /// evaluations.
+    fn default() -> Self {
+        Self {
+            model: Model::Bound,
+            cap: 0.5,
+            horizon_s: 0.6,
+            latency_s: 0.05,
+            evade_horizon_s: 0.6,
+            agility: Agility { v: 0.5, w: 3.0 },
+            standoff_margin: 0.1,
+            motion_periods: 1.5,
+            early_evals: 300,
         }
-        ms.sort_by(f64::total_cmp);
-        Some(Summary {
-            replans: ms.len(),
-            p50_ms: ms[(ms.len() - 1) / 2],
-            max_ms: ms[ms.len() - 1],
-            overruns,
-        })
     }
 }
 
@@ -137,7 +111,7 @@ pub struct GoalTarget {
 pub enum Skip {
     /// No valid obstacle snapshot yet.
     NoSnapshot,
-    /// The robot reports the current goal reached (idle until a new goal).
+    /// The robot reports the current goal reached and nothing threatens it.
     Reached,
     /// The obstacle feed is silent; wait for it.
     Outage,
@@ -152,41 +126,42 @@ pub enum Missed {
     Continues,
 }
 
-/// One planning call, ready to become a message.
-#[derive(Debug)]
-pub struct Attempt {
-    /// The planner's answer.
-    pub result: Result<Plan, PlanError>,
-    start: Point2,
-    goal: Point2,
-    provenance: Provenance,
-}
-
 /// A published cycle's facts, for logging.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cycle {
     /// The message (header as given).
     pub msg: PlannedPath,
-    /// True for the first non-OK path of a streak.
+    /// True for the first non-followable path of a streak.
     pub bad_streak_started: bool,
-    /// True for the first OK path after a non-OK streak.
+    /// True for the first followable path after a non-followable streak.
     pub recovered: bool,
     /// True when planning took longer than budget + [`OVERRUN_SLACK`].
     pub overrun: bool,
+}
+
+/// The last good snapshot.
+#[derive(Debug, Clone, PartialEq)]
+struct Snapshot {
+    header: Header,
+    obstacles: Vec<MovingDisc>,
+    speed_bound: f64,
 }
 
 /// The daemon's state between wake-ups.
 #[derive(Debug)]
 pub struct Replanner {
     planner: Planner,
+    cfg: ReplanConfig,
     budget: Budget,
     guard: DeadlineGuard,
-    /// The budget given to the planner in the last [`Replanner::plan`].
+    /// The budget given to the planner in the last final planning call.
     inner: Budget,
+    /// Time spent on an early path since the last snapshot (taken from the final's budget).
+    early_spent: Duration,
     start: Point2,
     goal: GoalTarget,
-    snapshot: Option<(Header, Vec<Disc>)>,
-    /// The snapshot's discs grown by their motion margins: what the planner plans around.
+    snapshot: Option<Snapshot>,
+    /// The snapshot's discs grown by their motion margins.
     motion: MotionMargin,
     state: Option<RobotState>,
     trackers: [SeqTracker; 3],
@@ -194,45 +169,56 @@ pub struct Replanner {
     times: PlanTimes,
     outage: bool,
     last_path: Option<PlannedPath>,
+    last_standoff: Option<Point2>,
+    trapped: u64,
+    /// The snapshot last counted as trapped (once per snapshot).
+    trapped_on: Option<u64>,
     bad_streak: bool,
 }
 
 impl Replanner {
     /// Plans with `planner` on `budget`, from `start` (until a robot state arrives) to the
-    /// scenario goal `goal` (goal seq 0).
+    /// scenario goal `goal` (goal seq 0), with the default [`ReplanConfig`].
     pub fn new(planner: Planner, budget: Budget, start: Point2, goal: Point2) -> Self {
-        let time = match budget {
-            Budget::Time(d) => d,
-            _ => Duration::ZERO,
-        };
+        let time = budget.time().unwrap_or(Duration::ZERO);
+        let cfg = ReplanConfig::default();
         Self {
             planner,
+            cfg,
             budget,
             guard: DeadlineGuard::new(time),
             inner: budget,
+            early_spent: Duration::ZERO,
             start,
             goal: GoalTarget {
                 seq: 0,
                 point: goal,
             },
             snapshot: None,
-            motion: MotionMargin::new(0.0),
+            motion: MotionMargin::new(cfg.motion_periods),
             state: None,
             trackers: [SeqTracker::new(); 3],
             rejects: Rejects::default(),
             times: PlanTimes::default(),
             outage: false,
             last_path: None,
+            last_standoff: None,
+            trapped: 0,
+            trapped_on: None,
             bad_streak: false,
         }
     }
 
-    /// Grows every obstacle the planner plans around by `periods` times its largest recent
-    /// step (see [`MotionMargin`]); paths are still judged OK or UNSAFE on the snapshot as
-    /// received. The default is 0 (no margin).
-    pub fn with_motion_periods(mut self, periods: f64) -> Self {
-        self.motion = MotionMargin::new(periods);
+    /// The same with `cfg`.
+    pub fn with_config(mut self, cfg: ReplanConfig) -> Self {
+        self.motion = MotionMargin::new(cfg.motion_periods);
+        self.cfg = cfg;
         self
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &ReplanConfig {
+        &self.cfg
     }
 
     /// Counts a reject of `error` on `stream`.
@@ -269,11 +255,16 @@ impl Replanner {
         msg: &ObstacleSnapshot,
         now_ns: u64,
     ) -> Result<bool, Rejected> {
-        let discs = publish::obstacle_discs(msg, now_ns)
-            .map_err(|error| self.reject(Stream::Obstacles, error))?;
-        self.sequence(Stream::Obstacles, &msg.header)?;
+        self.check(Stream::Obstacles, msg, now_ns)?;
+        let obstacles: Vec<MovingDisc> = msg.moving().collect();
+        let discs: Vec<_> = obstacles.iter().map(|m| m.disc).collect();
         self.motion.observe(&discs);
-        self.snapshot = Some((msg.header, discs));
+        self.snapshot = Some(Snapshot {
+            header: msg.header,
+            obstacles,
+            speed_bound: msg.speed_bound_mps,
+        });
+        self.early_spent = Duration::ZERO;
         Ok(std::mem::replace(&mut self.outage, false))
     }
 
@@ -296,6 +287,7 @@ impl Replanner {
             return Ok(false);
         }
         self.goal = target;
+        self.last_standoff = None;
         self.planner.reset();
         Ok(true)
     }
@@ -310,21 +302,10 @@ impl Replanner {
         &self.rejects
     }
 
-    /// Why planning now would be pointless, if it would.
-    pub fn skip(&self) -> Option<Skip> {
-        if self.snapshot.is_none() {
-            return Some(Skip::NoSnapshot);
-        }
-        if self.outage {
-            return Some(Skip::Outage);
-        }
-        let reached = self.state.is_some_and(|s| {
-            s.has(ROBOT_REACHED)
-                && s.goal_seq == self.goal.seq
-                && s.goal()
-                    .is_some_and(|g| g.dist(self.goal.point) <= SAME_GOAL)
-        });
-        reached.then_some(Skip::Reached)
+    /// Snapshots on which a standing robot was threatened and no reachable point was safer
+    /// (the escape the robot cannot make, counted for the logs and the soak).
+    pub fn trapped(&self) -> u64 {
+        self.trapped
     }
 
     /// The obstacle deadline passed without a snapshot.
@@ -346,97 +327,59 @@ impl Replanner {
         self.outage
     }
 
-    /// Plans from the robot's latest odometry pose (or the start) to the goal on the last
-    /// snapshot. `None` when [`Replanner::skip`] says not to.
-    pub fn plan(&mut self) -> Option<Attempt> {
-        if self.skip().is_some() {
-            return None;
-        }
-        let (header, real) = self.snapshot.as_ref()?;
-        let start = self
-            .state
-            .map_or(self.start, |s| Point2::new(s.odom.x, s.odom.y));
-        let clearance = self.planner.config().path.clearance;
-        let discs = self.motion.grown(start, self.goal.point, clearance);
-        let world = World {
-            start,
-            goal: self.goal.point,
-            obstacles: discs,
-        };
-        let provenance = Provenance {
-            obstacles: *header,
-            state: self.state.map(|s| s.header),
-            goal_seq: self.goal.seq,
-        };
-        self.inner = self.guard.guarded(self.budget);
-        let mut result = self.planner.plan(&world, self.inner);
-        // The growth may close a gap that is open: "no path" is the real field's answer.
-        if let Ok(plan) = &mut result
-            && plan.exact_length.is_none()
-            && discs != &real[..]
-        {
-            let real_world = World {
-                obstacles: real,
-                ..world
-            };
-            plan.exact_length = self.planner.exact_length(&real_world);
-        }
-        Some(Attempt {
-            result,
-            start,
-            goal: self.goal.point,
-            provenance,
+    /// The robot's pose as it last reported it (odometry), else the start.
+    fn pose(&self) -> Pose2 {
+        self.state
+            .map_or(Pose2::new(self.start.x, self.start.y, 0.0), |s| {
+                Pose2::new(s.odom.x, s.odom.y, s.odom.theta)
+            })
+    }
+
+    /// The time-aware cost's motion for a plan from the robot's pose now (`None` in a still
+    /// world or with the horizon off).
+    fn motion(&self) -> Option<crate::path::Motion> {
+        let snap = self.snapshot.as_ref()?;
+        (self.cfg.horizon_s > 0.0 && snap.speed_bound > 0.0).then(|| crate::path::Motion {
+            speed_bound: snap.speed_bound,
+            horizon_s: self.cfg.horizon_s,
+            latency_s: self.cfg.latency_s,
+            cap: self.cfg.cap,
+            heading: self.pose().theta,
+        })
+    }
+
+    /// The prediction of the last snapshot's obstacles.
+    fn prediction(&self) -> Option<Prediction> {
+        self.snapshot.as_ref().map(|s| Prediction {
+            model: self.cfg.model,
+            speed_bound: s.speed_bound,
+            cap: self.cfg.cap,
         })
     }
 
     /// Turns `attempt` into the message to publish under `header`, and remembers it as the
     /// last path. The planning time is the planner's own measure of its call
-    /// ([`Plan::elapsed`]; zero for a call that could not run).
+    /// ([`crate::plan::Plan::elapsed`]; zero for a call that could not run).
     pub fn finish(&mut self, attempt: &Attempt, header: Header) -> Cycle {
-        let planning = attempt
-            .result
-            .as_ref()
-            .map_or(Duration::ZERO, |plan| plan.elapsed);
-        self.guard.record(self.inner, planning);
-        let timing = Timing {
-            planning_ns: u64::try_from(planning.as_nanos()).unwrap_or(u64::MAX),
-            budget_ns: match self.budget {
-                Budget::Time(d) => u64::try_from(d.as_nanos()).unwrap_or(u64::MAX),
-                _ => 0,
-            },
-        };
-        let obstacles = self
-            .snapshot
-            .as_ref()
-            .map_or(&[][..], |(_, d)| d.as_slice());
-        let world = World {
-            start: attempt.start,
-            goal: attempt.goal,
-            obstacles,
-        };
-        let cfg = self.planner.config();
-        let msg = match &attempt.result {
-            Ok(plan) => publish::path_message(
-                header,
-                plan,
-                &world,
-                cfg.path.clearance,
-                cfg.algorithm,
-                &attempt.provenance,
-                timing,
-            ),
-            Err(_) => publish::failed_message(header, &attempt.provenance, timing),
-        };
-        let ok = msg.status == PATH_OK;
+        let planning = attempt.elapsed();
+        let early = attempt.phase() == ipc_types::PATH_PHASE_EARLY;
+        if early {
+            self.early_spent += planning;
+        } else {
+            self.guard.record(self.inner, planning);
+        }
+        let msg = self.message(attempt, header, planning);
+        let ok = path_is_followable(msg.status);
         let bad_streak_started = !ok && !self.bad_streak;
         let recovered = ok && self.bad_streak;
         self.bad_streak = !ok;
         self.last_path = Some(msg);
+        let overrun = !early && self.times.record(planning + self.early_spent, self.budget);
         Cycle {
             msg,
             bad_streak_started,
             recovered,
-            overrun: self.times.record(planning, self.budget),
+            overrun,
         }
     }
 
@@ -445,9 +388,3 @@ impl Replanner {
         self.times.take()
     }
 }
-
-mod guard;
-mod motion;
-pub mod publish;
-#[cfg(test)]
-mod tests;

@@ -219,6 +219,20 @@ impl Follower {
         }
     }
 
+    /// [`Follower::command`] driving backwards: the robot follows `path` with its rear
+    /// first (pure pursuit on the pose turned by π, then the speed negated), so it can back
+    /// away from an obstacle in front of it without turning round first. `v` is in
+    /// `[-v_max, 0]`.
+    pub fn command_reverse(&mut self, pose: Pose2, path: &[Point2], dt: f64) -> Command {
+        let mirrored = Pose2::new(
+            pose.x,
+            pose.y,
+            wrap_angle(pose.theta + std::f64::consts::PI),
+        );
+        let c = self.command(mirrored, path, dt);
+        Command { v: -c.v, ..c }
+    }
+
     /// Forgets the path: the next call starts afresh.
     pub fn reset(&mut self) {
         self.path.clear();

@@ -6,13 +6,17 @@
 //! the ports and the logs.
 
 pub mod collision;
+pub mod contact;
 pub mod follower;
 pub mod kinematics;
 pub mod odometry;
+pub mod safety;
 pub mod sim;
 
 pub use collision::{CollisionCounter, CollisionError, clearance};
+pub use contact::{Contact, Doing};
 pub use follower::{Command, Follower, FollowerError, FollowerParams};
 pub use kinematics::{DiffDrive, DiffDriveError, Twist, WheelSpeeds};
 pub use odometry::{EncoderError, EncoderNoise, Encoders, Odometry, OdometryError, WheelTicks};
+pub use safety::{Limited, SafetyLayer, SafetyParams};
 pub use sim::{Motion, Sim, SimError, SimParams, StopReason};

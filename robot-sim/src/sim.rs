@@ -6,7 +6,10 @@
 //! accepted path and obstacle set. Each step it decides (see [`Motion`]):
 //!
 //! 1. **Reached**: the odometry pose is within the follower's `goal_tolerance` of the goal.
-//!    The robot stays stopped and reached until a new goal ([`Sim::set_goal`]).
+//!    The robot stays stopped and reached until a new goal ([`Sim::set_goal`]) — or until an
+//!    evasive path ([`PATH_EVADE`]) for the current goal arrives: the planner sends one when an
+//!    obstacle is about to reach the robot where it stands, and while the latest path is
+//!    evasive the robot follows it and is not "reached".
 //! 2. Otherwise it **follows** the latest path only if the path was planned for the current
 //!    goal (`goal_seq`; a path tagged [`NO_SEQ`] counts as the scenario goal 0), is fresh
 //!    (`now - header.stamp_ns <= max_path_age_ns`), has a followable status (OK, STANDOFF, EVADE) and at least two
@@ -15,20 +18,27 @@
 //!    path yet, a path for another goal, stale, unsafe, no path found by the planner.
 //!    It resumes as soon as a path passes every check.
 //!
+//! At the end of a standoff path ([`PATH_STANDOFF`]: the goal is covered) the robot waits
+//! (`ROBOT_WAITING`); following an evasive path sets `ROBOT_EVADING`, and an evasive path
+//! whose end lies behind the robot is driven backwards (a DWMR backs away as easily as it
+//! drives on, where turning round first would take up to a second).
+//!
 //! The command is applied to the truth (exact arc), measured by the encoders (noise only
 //! when configured) and integrated by the odometry; collisions and the minimum clearance are
 //! judged on the **truth** against the latest obstacle set with the robot's radius.
 
 use ipc_types::{
-    Disc, Header, MAX_OBSTACLES, MAX_WAYPOINTS, NO_SEQ, PATH_UNSAFE, PlannedPath, Point2, Pose2,
-    ROBOT_COLLIDING, ROBOT_REACHED, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE,
-    ROBOT_STOPPED_UNSAFE, RobotState, path_is_followable,
+    Disc, Header, MAX_OBSTACLES, MAX_WAYPOINTS, MovingDisc, NO_SEQ, ObstacleSnapshot, PATH_EVADE,
+    PATH_STANDOFF, PATH_UNSAFE, PlannedPath, Point2, Pose2, ROBOT_COLLIDING, ROBOT_EVADING,
+    ROBOT_REACHED, ROBOT_SAFETY_SLOW, ROBOT_SAFETY_STOP, ROBOT_STOPPED_NO_PATH,
+    ROBOT_STOPPED_STALE, ROBOT_STOPPED_UNSAFE, ROBOT_WAITING, RobotState, path_is_followable,
 };
 
 use crate::collision::{CollisionCounter, CollisionError};
 use crate::follower::{Follower, FollowerError, FollowerParams};
-use crate::kinematics::{DiffDrive, Twist};
+use crate::kinematics::{DiffDrive, Twist, wrap_angle};
 use crate::odometry::{EncoderError, EncoderNoise, Encoders, Odometry, OdometryError};
+use crate::safety::{SafetyLayer, SafetyParams};
 
 /// Everything a [`Sim`] is built from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,10 +57,13 @@ pub struct SimParams {
     pub robot_radius: f64,
     /// A path older than this (ns, by its header stamp) is stale: the robot stops.
     pub max_path_age_ns: u64,
+    /// The reactive safety layer ([`SafetyLayer`]); `None`: off.
+    pub safety: Option<SafetyParams>,
 }
 
 impl Default for SimParams {
-    /// Paper drive and follower defaults, 1024 ticks, no noise, radius 0.2 m, 0.6 s max age.
+    /// Paper drive and follower defaults, 1024 ticks, no noise, radius 0.2 m, 0.6 s max age,
+    /// the safety layer on with its defaults.
     fn default() -> Self {
         Self {
             drive: DiffDrive::default(),
@@ -60,6 +73,7 @@ impl Default for SimParams {
             seed: 0,
             robot_radius: 0.2,
             max_path_age_ns: 600_000_000,
+            safety: Some(SafetyParams::default()),
         }
     }
 }
@@ -150,8 +164,19 @@ pub struct Sim {
     path: Option<PlannedPath>,
     points: Vec<Point2>,
     obstacles: Vec<Disc>,
+    /// The obstacles with their velocity estimates, and the stamp of their snapshot.
+    moving: Vec<MovingDisc>,
+    moving_stamp_ns: u64,
+    speed_bound: f64,
+    safety: Option<SafetyLayer>,
+    /// What the safety layer did in the last step: (slowed, stopped).
+    limited: (bool, bool),
     motion: Motion,
     twist: Twist,
+    /// At the end of a standoff path.
+    waiting: bool,
+    /// Driving the latest path backwards (an evasive path behind the robot).
+    reverse: bool,
     steps: u64,
 }
 
@@ -178,8 +203,17 @@ impl Sim {
             path: None,
             points: Vec::with_capacity(MAX_WAYPOINTS),
             obstacles: Vec::with_capacity(MAX_OBSTACLES),
+            moving: Vec::with_capacity(MAX_OBSTACLES),
+            moving_stamp_ns: 0,
+            speed_bound: 0.0,
+            safety: params
+                .safety
+                .map(|p| SafetyLayer::new(p, params.drive, params.robot_radius)),
+            limited: (false, false),
             motion: Motion::Stopped(StopReason::WaitingForPath),
             twist: Twist::default(),
+            waiting: false,
+            reverse: false,
             steps: 0,
         })
     }
@@ -212,14 +246,34 @@ impl Sim {
         self.points.clear();
         self.points.extend(path.points());
         self.path = Some(*path);
+        // An evasive path that starts behind the robot is driven backwards.
+        let pose = self.odometry.pose();
+        self.reverse = path.status == PATH_EVADE
+            && self.points.last().is_some_and(|end| {
+                let bearing = (end.y - pose.y).atan2(end.x - pose.x);
+                wrap_angle(bearing - pose.theta).abs() > std::f64::consts::FRAC_PI_2
+            });
         true
     }
 
     /// Replaces the obstacle set the collisions are judged against (at most
-    /// [`MAX_OBSTACLES`] are kept).
+    /// [`MAX_OBSTACLES`] are kept), without velocities.
     pub fn set_obstacles(&mut self, discs: impl IntoIterator<Item = Disc>) {
         self.obstacles.clear();
         self.obstacles.extend(discs.into_iter().take(MAX_OBSTACLES));
+        self.moving.clear();
+        self.moving
+            .extend(self.obstacles.iter().copied().map(MovingDisc::still));
+    }
+
+    /// Takes a (validated) snapshot: the obstacles the collisions are judged against, and
+    /// their velocity estimates and stamp for the safety layer.
+    pub fn set_snapshot(&mut self, snapshot: &ObstacleSnapshot) {
+        self.set_obstacles(snapshot.discs());
+        self.moving.clear();
+        self.moving.extend(snapshot.moving().take(MAX_OBSTACLES));
+        self.moving_stamp_ns = snapshot.header.stamp_ns;
+        self.speed_bound = snapshot.speed_bound_mps;
     }
 
     /// Advances `dt` seconds at time `now_ns` (see the module docs) and returns the state
@@ -235,11 +289,17 @@ impl Sim {
                 Err(reason) => Motion::Stopped(reason),
             };
         }
+        self.waiting = false;
+        self.limited = (false, false);
         self.twist = if self.motion == Motion::Following {
-            let c = self
-                .follower
-                .command(self.odometry.pose(), &self.points, dt);
-            Twist { v: c.v, w: c.w }
+            let pose = self.odometry.pose();
+            let c = if self.reverse {
+                self.follower.command_reverse(pose, &self.points, dt)
+            } else {
+                self.follower.command(pose, &self.points, dt)
+            };
+            self.waiting = c.reached && self.path.is_some_and(|p| p.status == PATH_STANDOFF);
+            self.guard(now_ns, Twist { v: c.v, w: c.w })
         } else {
             Twist::default()
         };
@@ -313,6 +373,32 @@ impl Sim {
         if self.odometry.pose().position().dist(self.goal) <= self.tolerance {
             self.motion = Motion::Reached;
         }
+        if self.motion == Motion::Reached && self.evading() {
+            self.motion = Motion::Following;
+        }
+    }
+
+    /// `cmd` through the safety layer (if any).
+    fn guard(&mut self, now_ns: u64, cmd: Twist) -> Twist {
+        let Some(layer) = &self.safety else {
+            return cmd;
+        };
+        let age = now_ns.saturating_sub(self.moving_stamp_ns) as f64 / 1e9;
+        let l = layer.limit(
+            self.odometry.pose(),
+            cmd,
+            &self.moving,
+            age,
+            self.speed_bound,
+        );
+        self.limited = (l.slowed, l.stopped);
+        l.twist
+    }
+
+    /// True while the latest path is an evasive path for the current goal.
+    fn evading(&self) -> bool {
+        self.path
+            .is_some_and(|p| p.status == PATH_EVADE && path_goal(&p) == self.goal_seq)
     }
 
     /// Moves the truth by the command, measures it with the encoders, integrates odometry,
@@ -335,6 +421,17 @@ impl Sim {
         };
         if self.collisions.in_contact() {
             status |= ROBOT_COLLIDING;
+        }
+        if self.waiting {
+            status |= ROBOT_WAITING;
+        }
+        if self.limited.1 {
+            status |= ROBOT_SAFETY_STOP;
+        } else if self.limited.0 {
+            status |= ROBOT_SAFETY_SLOW;
+        }
+        if self.motion == Motion::Following && self.evading() {
+            status |= ROBOT_EVADING;
         }
         RobotState {
             header: Header {

@@ -5,7 +5,8 @@
 //!
 //! One [`ClosedLoop::step`] is one simulator tick of `dt`, in this order:
 //! 1. a path whose publication time has come is handed to the simulator (a plan is published
-//!    `latency` after the snapshot it answers, the time the daemon spends planning);
+//!    `latency` after the snapshot it answers, the time the daemon spends planning; an early
+//!    path 5 ms after it);
 //! 2. at every obstacle period the field moves (SPEC §6) and its snapshot, stamped now, goes
 //!    to the simulator (collisions are judged on it) and to the replanner, which plans at once
 //!    from the robot state it last received, as the daemon does;
@@ -14,14 +15,18 @@
 //! Messages carry the simulated time as their stamps, so the receivers' stale and future
 //! checks work on the simulated clock.
 
-use ipc_types::{Header, ObstacleSnapshot, PlannedPath, RobotState};
+use ipc_types::{Header, ObstacleSnapshot, PlannedPath, ROBOT_COLLIDING, RobotState};
 use obstacle_feed::ObstacleField;
 use planner::Replanner;
 use planner::plan::Plan;
-use robot_sim::Sim;
+use planner::replan::Attempt;
+use robot_sim::{Contact, Sim};
 
 /// Where the loop starts its clock (ns): any stamp ≥ 1 s keeps "0 = never" apart.
 pub const START_NS: u64 = 1_000_000_000;
+/// Time from a snapshot to an early path's publication (ns), fixed so the study does not
+/// depend on the machine: an early plan takes well under it (the soak measures the daemon's).
+const EARLY_LATENCY_NS: u64 = 5_000_000;
 
 /// The timing of a closed loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,6 +60,7 @@ pub struct ClosedLoop {
     path_seq: u64,
     in_flight: Vec<(u64, PlannedPath)>,
     state: Option<RobotState>,
+    contacts: Vec<Contact>,
 }
 
 impl ClosedLoop {
@@ -70,6 +76,7 @@ impl ClosedLoop {
             path_seq: 0,
             in_flight: Vec::new(),
             state: None,
+            contacts: Vec::new(),
         }
     }
 
@@ -98,6 +105,19 @@ impl ClosedLoop {
         // The simulator's own state is valid by construction; a reject would be a bug the
         // replanner counts (see `Replanner::rejects`).
         let _ = self.replanner.accept_state(&state, now);
+        let was = self.state.is_some_and(|s| s.status & ROBOT_COLLIDING != 0);
+        if !was {
+            let t_s = (now - START_NS) as f64 / 1e9;
+            let radius = self.sim.collisions().robot_radius();
+            let status = self.sim.path().map(|p| p.status);
+            self.contacts.extend(Contact::explain(
+                t_s,
+                &state,
+                self.field.moving(),
+                radius,
+                status,
+            ));
+        }
         self.state = Some(state);
         self.tick += 1;
         cycle
@@ -105,20 +125,30 @@ impl ClosedLoop {
 
     /// The snapshot to the simulator and the replanner, and the cycle it triggers.
     fn take_snapshot(&mut self, snapshot: &ObstacleSnapshot, now: u64) -> Option<CycleRecord> {
-        self.sim.set_obstacles(snapshot.discs());
+        self.sim.set_snapshot(snapshot);
         self.replanner.accept_snapshot(snapshot, now).ok()?;
-        let attempt = self.replanner.plan()?;
-        let header = Header {
-            seq: self.path_seq,
-            stamp_ns: now + self.timing.latency_ns,
-        };
-        self.path_seq += 1;
-        let cycle = self.replanner.finish(&attempt, header);
-        self.in_flight.push((header.stamp_ns, cycle.msg));
+        if let Some(early) = self.replanner.plan_early() {
+            self.publish(&early, now + EARLY_LATENCY_NS);
+        }
+        let attempt = self.replanner.plan().ok()?;
+        let msg = self.publish(&attempt, now + self.timing.latency_ns);
         Some(CycleRecord {
-            msg: cycle.msg,
+            msg,
             plan: attempt.result.ok(),
         })
+    }
+
+    /// The message of `attempt`, published at `at` (ns).
+    fn publish(&mut self, attempt: &Attempt, at: u64) -> PlannedPath {
+        let header = Header {
+            seq: self.path_seq,
+            stamp_ns: at,
+        };
+        self.path_seq += 1;
+        let msg = self.replanner.finish(attempt, header).msg;
+        self.in_flight.push((at, msg));
+        self.in_flight.sort_by_key(|(t, _)| *t);
+        msg
     }
 
     /// Hands every path published by `now` to the simulator, oldest first.
@@ -150,6 +180,11 @@ impl ClosedLoop {
     /// The last robot state the simulator published.
     pub fn state(&self) -> Option<&RobotState> {
         self.state.as_ref()
+    }
+
+    /// Every contact so far, explained.
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
     }
 
     /// Ticks run so far.

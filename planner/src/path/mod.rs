@@ -22,11 +22,13 @@ pub mod geometry;
 mod params;
 pub mod spline;
 mod surrogate;
+pub mod timed;
 
 pub use fit::resample_by_arc_length;
 pub use geometry::{min_clearance, polyline_length, segment_distance, travel_duration, wrap_angle};
 pub use params::{MAX_HANDLES, MAX_SAMPLES, PathError, PathParams};
 pub use surrogate::SmoothCost;
+pub use timed::{Motion, arrival_times};
 
 use crate::optim::Objective;
 use cost::{Blocks, Inflated};
@@ -66,6 +68,8 @@ pub struct PathProblem {
     /// Dense basis, row-major `samples x (handles + 2)`.
     basis: Vec<f64>,
     blocks: Blocks,
+    /// The obstacles the time-aware cost checks (empty without a motion).
+    near: Vec<timed::Near>,
 }
 
 impl PathProblem {
@@ -94,14 +98,18 @@ impl PathProblem {
             }
         }
         let basis = spline::basis(params.handles + 2, params.samples);
+        let inflated: Vec<Disc> = obstacles
+            .iter()
+            .map(|d| d.inflated(params.clearance))
+            .collect();
+        let near = params
+            .motion
+            .map_or_else(Vec::new, |m| Self::near(&inflated, start, &m, params.v_max));
         Ok(Self {
             start,
             goal,
             obstacles: obstacles.to_vec(),
-            inflated: obstacles
-                .iter()
-                .map(|d| d.inflated(params.clearance))
-                .collect(),
+            inflated,
             prepared: obstacles
                 .iter()
                 .map(|d| Inflated::new(d, params.clearance))
@@ -110,6 +118,7 @@ impl PathProblem {
             params,
             blocks: Blocks::new(&basis, params.handles, start, goal),
             basis,
+            near,
         })
     }
 
@@ -210,7 +219,8 @@ impl PathProblem {
                     .sum();
                 s / samples.len() as f64
             });
-            per_obstacle.sum::<f64>() / self.inflated.len() as f64
+            let extra = self.near_extra_samples(&samples) / samples.len() as f64;
+            (per_obstacle.sum::<f64>() + extra) / self.inflated.len() as f64
         };
         let clearance = min_clearance(&samples, &self.inflated);
         PathEval {
@@ -282,7 +292,11 @@ impl Objective for PathProblem {
         if !self.is_valid(z) {
             return f64::INFINITY;
         }
-        let (length, violation) = self.blocks.length_violation(z, &self.prepared);
+        let (length, mut violation) = self.blocks.length_violation(z, &self.prepared);
+        if !self.near.is_empty() {
+            let m = self.params.samples as f64;
+            violation += self.near_extra(z) / (m * self.prepared.len() as f64);
+        }
         self.combine(length, violation)
     }
 }

@@ -4,6 +4,8 @@ use ipc_types::{Disc, Point2};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use super::timed::Motion;
+
 /// Largest number of handling points a [`PathParams`] accepts.
 pub const MAX_HANDLES: usize = 64;
 /// Largest number of samples per curve a [`PathParams`] accepts.
@@ -25,6 +27,8 @@ pub struct PathParams {
     pub v_max: f64,
     /// Top turn rate for the travel duration (rad/s), > 0; 3.
     pub w_max: f64,
+    /// How obstacles move, for the time-aware cost ([`super::timed`]); `None`: a still world.
+    pub motion: Option<Motion>,
 }
 
 impl Default for PathParams {
@@ -36,6 +40,7 @@ impl Default for PathParams {
             clearance: 0.0,
             v_max: 0.5,
             w_max: 3.0,
+            motion: None,
         }
     }
 }
@@ -59,6 +64,15 @@ impl PathParams {
             if !ok || !value.is_finite() {
                 return Err(PathError::Param { name, value, rule });
             }
+        }
+        if let Some(m) = self.motion
+            && !m.is_valid()
+        {
+            return Err(PathError::Param {
+                name: "motion",
+                value: m.horizon_s,
+                rule: "finite, horizon > 0, bound, latency and cap >= 0",
+            });
         }
         Ok(())
     }

@@ -70,6 +70,9 @@ impl Objective for SmoothCost<'_> {
                 }
             }
         }
+        penalty += self
+            .problem
+            .near_extra_smooth(&pts, self.grow - self.problem.params().clearance);
         let c = length + self.rho * penalty;
         if c.is_nan() { f64::INFINITY } else { c }
     }

@@ -33,7 +33,7 @@ use crate::optim::cma::CmaScratch;
 use crate::optim::{
     Allowance, Budget, Clock, ConvergencePoint, Init, Optimizer, Rng, build, minimize_within,
 };
-use crate::path::{PathError, PathEval, PathProblem, SmoothCost};
+use crate::path::{Motion, PathError, PathEval, PathProblem, SmoothCost};
 
 /// What one planning call sees.
 #[derive(Debug, Clone, Copy)]
@@ -114,6 +114,12 @@ impl Planner {
     /// Forget the previous population (the next call starts cold).
     pub fn reset(&mut self) {
         self.last_population = None;
+    }
+
+    /// How obstacles move for the next calls: the time-aware cost of
+    /// [`crate::path::timed`] (`None`: a still world, the paper's cost).
+    pub fn set_motion(&mut self, motion: Option<Motion>) {
+        self.cfg.path.motion = motion;
     }
 
     /// The exact shortest path's length on `world` with the obstacles inflated by the

@@ -1,6 +1,10 @@
 //! The daemon's decisions on scripted message sequences (no IPC).
 
-use ipc_types::{NO_SEQ, PATH_NO_PATH, PATH_UNSAFE, Pose2, PoseWire};
+use ipc_types::{
+    Disc, MessageErrorKind, NO_SEQ, PATH_EVADE, PATH_OK, PATH_PHASE_EARLY, PATH_PHASE_FINAL,
+    PATH_REASON_GOAL_COVERED, PATH_REASON_GOAL_WALLED_IN, PATH_REASON_START_COVERED,
+    PATH_REASON_THREATENED, PATH_STANDOFF, PATH_UNSAFE, Pose2, PoseWire, ROBOT_REACHED,
+};
 
 use super::*;
 use crate::path::PathParams;
@@ -70,8 +74,7 @@ fn cycle(sut: &mut Replanner, seq: u64) -> Cycle {
 #[test]
 fn nothing_is_planned_before_a_snapshot_then_from_the_start() {
     let mut sut = replanner();
-    assert_eq!(sut.skip(), Some(Skip::NoSnapshot));
-    assert!(sut.plan().is_none());
+    assert_eq!(sut.plan().unwrap_err(), Skip::NoSnapshot);
     assert_eq!(sut.accept_snapshot(&snapshot(0), NOW), Ok(false));
     let c = cycle(&mut sut, 0);
     assert_eq!(c.msg.points().next(), Some(Point2::new(0.0, 2.0)));
@@ -127,16 +130,11 @@ fn reached_for_the_current_goal_idles_until_a_new_goal() {
     sut.accept_snapshot(&snapshot(0), NOW).unwrap();
     sut.accept_state(&state(1, 6.0, 6.0, ROBOT_REACHED, 0), NOW)
         .unwrap();
-    assert_eq!(sut.skip(), Some(Skip::Reached));
-    assert!(sut.plan().is_none());
+    assert_eq!(sut.plan().unwrap_err(), Skip::Reached);
     let goal = Goal::new(header(1), Point2::new(-4.5, -2.5));
     assert_eq!(sut.accept_goal(&goal, NOW), Ok(true));
     assert_eq!(sut.goal().seq, 1);
-    assert_eq!(
-        sut.skip(),
-        None,
-        "REACHED for the old goal does not idle the new one"
-    );
+    // REACHED for the old goal does not idle the new one.
     let c = cycle(&mut sut, 0);
     assert_eq!(c.msg.goal_seq, 1);
     assert_eq!(c.msg.points().last(), Some(Point2::new(-4.5, -2.5)));
@@ -163,7 +161,7 @@ fn reached_for_the_current_goal_idles_until_a_new_goal() {
     reached.goal_x = -4.5;
     reached.goal_y = -2.5;
     sut.accept_state(&reached, NOW).unwrap();
-    assert_eq!(sut.skip(), Some(Skip::Reached));
+    assert_eq!(sut.plan().unwrap_err(), Skip::Reached);
 }
 
 #[test]
@@ -184,10 +182,9 @@ fn an_outage_republishes_the_last_path_once_and_ends_with_a_snapshot() {
         STALE_STATUS
     );
     assert_eq!(sut.deadline_missed(), Missed::Continues);
-    assert_eq!(sut.skip(), Some(Skip::Outage));
-    assert!(sut.plan().is_none());
+    assert_eq!(sut.plan().unwrap_err(), Skip::Outage);
     assert_eq!(sut.accept_snapshot(&snapshot(1), NOW), Ok(true));
-    assert_eq!(sut.skip(), None);
+    assert!(sut.plan().is_ok());
     assert_eq!(sut.deadline_missed(), Missed::Started);
 }
 
@@ -208,13 +205,18 @@ fn warm_start_never_does_worse_on_the_same_world() {
 
 #[test]
 fn unsafe_streaks_are_flagged_once_and_recovery_is_reported() {
-    let mut sut = replanner();
+    // Without evasion, a robot inside an obstacle only gets unsafe paths.
+    let mut sut = replanner().with_config(ReplanConfig {
+        evade_horizon_s: 0.0,
+        ..ReplanConfig::default()
+    });
     sut.accept_snapshot(&snapshot(0), NOW).unwrap();
     // The robot sits inside the obstacle at (1, 3) itself: every path is unsafe.
     sut.accept_state(&state(1, 1.0, 2.5, 0, 0), NOW).unwrap();
     let a = cycle(&mut sut, 0);
     let b = cycle(&mut sut, 1);
     assert_eq!((a.msg.status, a.bad_streak_started), (PATH_UNSAFE, true));
+    assert_eq!(a.msg.reason, PATH_REASON_START_COVERED);
     assert_eq!((b.msg.status, b.bad_streak_started), (PATH_UNSAFE, false));
     sut.accept_state(&state(2, 0.0, 2.0, 0, 0), NOW).unwrap();
     let c = cycle(&mut sut, 2);
@@ -222,20 +224,164 @@ fn unsafe_streaks_are_flagged_once_and_recovery_is_reported() {
         (c.msg.status, c.recovered, c.bad_streak_started),
         (PATH_OK, true, false)
     );
-    // A goal walled in is NO_PATH, which starts a new streak.
-    let ring: Vec<Disc> = (0..8)
+}
+
+/// A ring of overlapping discs (radius `ring` around `(x, y)`).
+fn ring(x: f64, y: f64, ring: f64, r: f64, n: u32) -> Vec<Disc> {
+    (0..n)
         .map(|k| {
-            let a = f64::from(k) * std::f64::consts::FRAC_PI_4;
-            Disc::new(6.0 + 1.5 * a.cos(), 6.0 + 1.5 * a.sin(), 0.7)
+            let a = f64::from(k) * std::f64::consts::TAU / f64::from(n);
+            Disc::new(x + ring * a.cos(), y + ring * a.sin(), r)
         })
-        .collect();
+        .collect()
+}
+
+#[test]
+fn a_walled_in_goal_gets_a_standoff_path_outside_the_wall() {
+    let mut sut = replanner();
+    let walls = ring(6.0, 6.0, 1.5, 0.7, 8);
     sut.accept_snapshot(
-        &ObstacleSnapshot::from_slice(header(9), &ring).unwrap(),
+        &ObstacleSnapshot::from_slice(header(0), &walls).unwrap(),
         NOW,
     )
     .unwrap();
-    let d = cycle(&mut sut, 3);
-    assert_eq!((d.msg.status, d.bad_streak_started), (PATH_NO_PATH, true));
+    let c = cycle(&mut sut, 0);
+    assert_eq!(c.msg.status, PATH_STANDOFF);
+    assert_eq!(c.msg.reason, PATH_REASON_GOAL_WALLED_IN);
+    let end = c.msg.points().last().unwrap();
+    let free = 0.3 + ReplanConfig::default().standoff_margin;
+    assert!(
+        walls.iter().all(|d| end.dist(d.centre()) > d.r + free),
+        "{end:?}"
+    );
+    assert!(
+        end.dist(Point2::new(6.0, 6.0)) < 1.5 + 0.7 + free + 0.5,
+        "near the wall: {end:?}"
+    );
+}
+
+#[test]
+fn a_covered_goal_is_waited_for_at_a_standoff_and_planned_to_once_it_clears() {
+    let mut sut = replanner();
+    let cover = [Disc::new(6.0, 6.2, 1.0)];
+    sut.accept_snapshot(
+        &ObstacleSnapshot::from_slice(header(0), &cover).unwrap(),
+        NOW,
+    )
+    .unwrap();
+    let c = cycle(&mut sut, 0);
+    assert_eq!(
+        (c.msg.status, c.msg.reason),
+        (PATH_STANDOFF, PATH_REASON_GOAL_COVERED)
+    );
+    let end = c.msg.points().last().unwrap();
+    assert!(end.dist(Point2::new(6.0, 6.2)) > 1.0 + 0.3, "{end:?}");
+    assert!(
+        end.dist(Point2::new(6.0, 6.0)) < 2.0,
+        "near the goal: {end:?}"
+    );
+    let gone = [Disc::new(2.0, 6.0, 0.5)];
+    sut.accept_snapshot(
+        &ObstacleSnapshot::from_slice(header(1), &gone).unwrap(),
+        NOW,
+    )
+    .unwrap();
+    let c = cycle(&mut sut, 1);
+    assert_eq!(c.msg.status, PATH_OK);
+    assert_eq!(c.msg.points().last(), Some(Point2::new(6.0, 6.0)));
+}
+
+/// A snapshot of `discs` moving at up to `bound` (m/s).
+fn moving(seq: u64, discs: &[Disc], bound: f64) -> ObstacleSnapshot {
+    ObstacleSnapshot::from_slice(header(seq), discs)
+        .unwrap()
+        .with_motion(0.2, bound)
+}
+
+#[test]
+fn an_obstacle_closing_on_a_standing_robot_makes_it_evade_away() {
+    let mut sut = replanner();
+    // The robot stands at (0, 2); an obstacle's edge is 0.5 m away on its +x side.
+    let close = [Disc::new(1.5, 2.0, 1.0)];
+    sut.accept_snapshot(&moving(0, &close, 0.5), NOW).unwrap();
+    sut.accept_state(&state(1, 0.0, 2.0, 0, 0), NOW).unwrap();
+    let c = cycle(&mut sut, 0);
+    assert_eq!(
+        (c.msg.status, c.msg.reason),
+        (PATH_EVADE, PATH_REASON_THREATENED)
+    );
+    let end = c.msg.points().last().unwrap();
+    assert!(end.x < 0.0, "away from the obstacle: {end:?}");
+    // The same obstacle, static: no threat, a normal plan.
+    let mut sut = replanner();
+    sut.accept_snapshot(&moving(0, &close, 0.0), NOW).unwrap();
+    sut.accept_state(&state(1, 0.0, 2.0, 0, 0), NOW).unwrap();
+    assert_eq!(cycle(&mut sut, 0).msg.status, PATH_OK);
+}
+
+#[test]
+fn a_robot_at_its_goal_evades_a_threat_and_idles_without_one() {
+    let mut sut = replanner();
+    let at_goal = state(1, 6.0, 6.0, ROBOT_REACHED, 0);
+    sut.accept_snapshot(&moving(0, &[Disc::new(9.0, 9.0, 0.5)], 0.5), NOW)
+        .unwrap();
+    sut.accept_state(&at_goal, NOW).unwrap();
+    assert_eq!(sut.plan().unwrap_err(), Skip::Reached);
+    sut.accept_snapshot(&moving(1, &[Disc::new(6.0, 7.0, 0.5)], 0.5), NOW)
+        .unwrap();
+    let c = cycle(&mut sut, 0);
+    assert_eq!(c.msg.status, PATH_EVADE, "the planner never idles blind");
+}
+
+#[test]
+fn a_robot_closed_in_from_every_side_is_counted_trapped() {
+    let mut sut = replanner();
+    sut.accept_snapshot(&moving(0, &ring(0.0, 2.0, 1.2, 0.6, 12), 0.5), NOW)
+        .unwrap();
+    sut.accept_state(&state(1, 0.0, 2.0, 0, 0), NOW).unwrap();
+    let attempt = sut.plan().unwrap();
+    assert_ne!(
+        attempt.intent,
+        Intent::Evade {
+            to: Point2::new(0.0, 2.0)
+        }
+    );
+    assert!(
+        !matches!(attempt.intent, Intent::Evade { .. }),
+        "nowhere better to go"
+    );
+    assert_eq!(sut.trapped(), 1);
+}
+
+#[test]
+fn a_snapshot_that_cuts_the_current_path_gets_an_early_path_first() {
+    let mut sut = replanner();
+    sut.accept_snapshot(&snapshot(0), NOW).unwrap();
+    let first = cycle(&mut sut, 0).msg;
+    assert_eq!((first.status, first.phase), (PATH_OK, PATH_PHASE_FINAL));
+    // The same world again: the current path is still safe, no early path.
+    sut.accept_snapshot(&snapshot(1), NOW).unwrap();
+    assert!(sut.plan_early().is_none());
+    cycle(&mut sut, 1);
+    // A disc dropped on the middle of the current path.
+    let mid = first.points().nth(first.count as usize / 2).unwrap();
+    let mut discs: Vec<Disc> = snapshot(2).discs().collect();
+    discs.push(Disc::new(mid.x, mid.y, 0.3));
+    sut.accept_snapshot(
+        &ObstacleSnapshot::from_slice(header(2), &discs).unwrap(),
+        NOW,
+    )
+    .unwrap();
+    let early = sut.plan_early().expect("the path is cut");
+    let e = sut.finish(&early, header(2)).msg;
+    assert_eq!(
+        (e.phase, e.evals),
+        (PATH_PHASE_EARLY, ReplanConfig::default().early_evals)
+    );
+    assert_eq!(e.status, PATH_OK, "the early path is safe");
+    let f = cycle(&mut sut, 3).msg;
+    assert_eq!((f.phase, f.status), (PATH_PHASE_FINAL, PATH_OK));
+    assert!(f.cost <= e.cost + 1e-9, "the final path is no worse");
 }
 
 #[test]

@@ -17,7 +17,9 @@ use std::time::{Duration, Instant};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use ipc_types::scenario::Scenario;
+use node_runtime::cli::range_parser;
 use planner::optim::Budget;
+use planner::replan::ReplanConfig;
 use study::montecarlo::{
     Contender, DEFAULT_REPLAN_EVALS, DEFAULT_STATIC_EVALS, DynamicParams, Mode, ModeRun,
     StudyConfig, run_study, write_outputs,
@@ -85,6 +87,25 @@ struct Args {
     /// Dynamic: start every replan from a fresh uniform population (no warm start).
     #[arg(long)]
     cold_replans: bool,
+    /// Dynamic: time from a snapshot to the publication of its path (ms), the daemon's
+    /// budget [default: 50].
+    #[arg(long, value_parser = range_parser(0.0, 10_000.0), allow_hyphen_values = true)]
+    latency_ms: Option<f64>,
+    /// Dynamic: the daemon's time-aware horizon (s, 0 = off) [default: the daemon's].
+    #[arg(long, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    horizon_s: Option<f64>,
+    /// Dynamic: the daemon's motion margin (periods, 0 = off) [default: the daemon's].
+    #[arg(long, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    motion_periods: Option<f64>,
+    /// Dynamic: the daemon's evasion horizon (s, 0 = never evade) [default: the daemon's].
+    #[arg(long, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    evade_horizon_s: Option<f64>,
+    /// Dynamic: the daemon's early paths (evaluations, 0 = none) [default: the daemon's].
+    #[arg(long)]
+    early_evals: Option<u64>,
+    /// Dynamic: the daemon's standoff margin (m) [default: the daemon's].
+    #[arg(long, value_parser = range_parser(0.0, 5.0), allow_hyphen_values = true)]
+    standoff_margin_m: Option<f64>,
     /// The trial drawn in the path and convergence figures.
     #[arg(long, default_value_t = 0)]
     figure_trial: usize,
@@ -214,13 +235,33 @@ fn config(a: &Args) -> Result<StudyConfig, String> {
             dt: a.dt,
             replan_period_s: a.replan_period_s,
             warm_start: !a.cold_replans,
-            ..DynamicParams::default()
+            ..dynamic_defaults(&a)
         },
         jobs,
         figure_trial: a.figure_trial,
     };
     cfg.validate().map_err(|e| e.to_string())?;
     Ok(cfg)
+}
+
+/// The daemon's reaction to moving obstacles, with the flags that override it.
+fn dynamic_defaults(a: &Args) -> DynamicParams {
+    let d = DynamicParams::default();
+    let latency_s = a.latency_ms.map_or(d.latency_s, |ms| ms / 1e3);
+    let r = d.replan;
+    DynamicParams {
+        latency_s,
+        replan: ReplanConfig {
+            latency_s,
+            horizon_s: a.horizon_s.unwrap_or(r.horizon_s),
+            motion_periods: a.motion_periods.unwrap_or(r.motion_periods),
+            evade_horizon_s: a.evade_horizon_s.unwrap_or(r.evade_horizon_s),
+            early_evals: a.early_evals.unwrap_or(r.early_evals),
+            standoff_margin: a.standoff_margin_m.unwrap_or(r.standoff_margin),
+            ..r
+        },
+        ..d
+    }
 }
 
 fn run(cfg: &StudyConfig, out: &Path) -> Result<(), String> {

@@ -7,6 +7,7 @@ use std::str::FromStr;
 use ipc_types::scenario::Scenario;
 use planner::optim::{Algorithm, Budget};
 use planner::plan::Variant;
+use planner::replan::ReplanConfig;
 
 /// Evaluations per static plan: about 100 ms of one free core of the 2-core development
 /// machine (the paper-variant hybrid does about 1000 evaluations per CPU millisecond there;
@@ -163,14 +164,14 @@ pub struct DynamicParams {
     /// The robot stops when its path is older than this many obstacle periods (robot-sim's
     /// `--stale-periods`).
     pub stale_periods: f64,
-    /// The planner daemon's motion margin (`--motion-periods`).
-    pub motion_periods: f64,
+    /// How the planner daemon reacts to moving obstacles (its defaults).
+    pub replan: ReplanConfig,
 }
 
 impl Default for DynamicParams {
     /// Robot radius 0.2 m, planner clearance 0.3 m, 60 s limit, dt 20 ms, replan every
     /// period with warm start, the daemons' defaults for latency (50 ms), staleness (3
-    /// periods) and motion margin (1.5 periods).
+    /// periods) and the reaction to moving obstacles ([`ReplanConfig::default`]).
     fn default() -> Self {
         Self {
             robot_radius: 0.2,
@@ -181,7 +182,7 @@ impl Default for DynamicParams {
             warm_start: true,
             latency_s: 0.05,
             stale_periods: 3.0,
-            motion_periods: 1.5,
+            replan: ReplanConfig::default(),
         }
     }
 }

@@ -75,7 +75,7 @@ pub fn run_dynamic(
         start,
         goal,
     )
-    .with_motion_periods(params.motion_periods);
+    .with_config(params.replan);
     let timing = LoopTiming {
         dt: params.dt,
         period_ticks,
@@ -151,6 +151,7 @@ pub fn run_dynamic(
         elapsed_ms,
         exact_length,
         gap: exact_length.map(|x| driven / x - 1.0),
+        contacts: run.contacts().iter().map(|c| c.describe()).collect(),
     };
     let figure = trajectory.map(|path| FigureData {
         path,

@@ -11,7 +11,7 @@ use ipc_types::{Disc, Point2};
 use super::config::{Contender, Mode};
 
 /// The columns of `trials.csv`, in order.
-pub const CSV_COLUMNS: [&str; 24] = [
+pub const CSV_COLUMNS: [&str; 25] = [
     "mode",
     "algorithm",
     "variant",
@@ -36,6 +36,7 @@ pub const CSV_COLUMNS: [&str; 24] = [
     "elapsed_ms",
     "exact_length",
     "gap",
+    "contacts",
 ];
 
 /// Everything recorded about one trial of one algorithm.
@@ -89,6 +90,9 @@ pub struct TrialRecord {
     pub exact_length: Option<f64>,
     /// `length / exact_length - 1`.
     pub gap: Option<f64>,
+    /// Dynamic: every contact explained (`robot_sim::Contact::describe`), in order; the CSV
+    /// joins them with ` | ` (they hold no commas).
+    pub contacts: Vec<String>,
 }
 
 /// What the figures need of the figure trial: the path or trajectory, the convergence curve
@@ -164,6 +168,8 @@ pub fn to_csv(records: &[TrialRecord]) -> String {
         opt(&mut out, r.exact_length);
         out.push(',');
         opt(&mut out, r.gap);
+        out.push(',');
+        out.push_str(&r.contacts.join(" | ").replace(',', ";"));
         out.push('\n');
     }
     out
@@ -198,6 +204,7 @@ mod tests {
             elapsed_ms: 99.5,
             exact_length: None,
             gap: None,
+            contacts: Vec::new(),
         };
         let csv = to_csv(&[r]);
         let lines: Vec<&str> = csv.lines().collect();
@@ -206,7 +213,7 @@ mod tests {
         assert_eq!(fields.len(), CSV_COLUMNS.len());
         assert_eq!(
             lines[1],
-            "static,woa,paper,3,3,0.5,2,6,-1.25,8,16.5,8,true,false,-0.001,1,,,1,40000,200,99.5,,"
+            "static,woa,paper,3,3,0.5,2,6,-1.25,8,16.5,8,true,false,-0.001,1,,,1,40000,200,99.5,,,"
         );
     }
 }

@@ -96,6 +96,7 @@ pub fn run_static(
         elapsed_ms: plan.elapsed.as_secs_f64() * 1e3,
         exact_length: plan.exact_length,
         gap: plan.exact_length.map(|x| e.length / x - 1.0),
+        contacts: Vec::new(),
     };
     let figure = setup.keep_figure.then(|| FigureData {
         convergence: plan

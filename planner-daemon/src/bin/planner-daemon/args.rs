@@ -8,6 +8,7 @@ use ipc_types::STATIC_PERIOD_S;
 use ipc_types::scenario::Scenario;
 use node_runtime::cli::{NodeArgs, range_parser};
 use planner::optim::Budget;
+use planner::replan::{Model, ReplanConfig};
 use planner_daemon::flags::PlannerFlags;
 
 /// Replanning daemon: on every obstacle snapshot (and every new goal) plans a collision-free
@@ -31,12 +32,61 @@ pub struct Args {
     /// path replaces it (0 to 10; 0: off).
     #[arg(long, default_value_t = 1.5, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
     pub motion_periods: f64,
+    /// How obstacle regions are predicted: bound (around the snapshot position, growing at
+    /// the snapshot's speed bound: safe whatever the obstacle does) or velocity (the centre
+    /// moves with the velocity estimate).
+    #[arg(long, default_value = "bound", value_parser = parse_model)]
+    pub prediction: Model,
+    /// Path samples the robot reaches within this time are checked against the obstacles'
+    /// predicted regions at their arrival times (s, 0 to 10; 0: the still-world cost).
+    #[arg(long, default_value_t = 0.6, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    pub horizon_s: f64,
+    /// Largest growth of a predicted region (m, 0 to 5).
+    #[arg(long, default_value_t = 0.5, value_parser = range_parser(0.0, 5.0), allow_hyphen_values = true)]
+    pub prediction_cap_m: f64,
+    /// A standing robot (stopped, waiting, at its goal) evades when a predicted region
+    /// reaches it within this horizon (s, 0 to 10; 0: never).
+    #[arg(long, default_value_t = 0.6, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    pub evade_horizon_s: f64,
+    /// A standoff point keeps this much more than the clearance and the evasion reach from
+    /// every obstacle (m, 0 to 5).
+    #[arg(long, default_value_t = 0.1, value_parser = range_parser(0.0, 5.0), allow_hyphen_values = true)]
+    pub standoff_margin_m: f64,
+    /// Evaluations of the early path published when a snapshot cuts the current path (0 to
+    /// 1000000; 0: no early paths).
+    #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(0..=1_000_000))]
+    pub early_evals: u64,
     /// Obstacle periods without a snapshot before the last path is declared stale (>= 1).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..))]
     pub stale_periods: u32,
 }
 
+fn parse_model(s: &str) -> Result<Model, String> {
+    match s {
+        "bound" => Ok(Model::Bound),
+        "velocity" => Ok(Model::Velocity),
+        other => Err(format!(
+            "unknown prediction '{other}' (expected bound or velocity)"
+        )),
+    }
+}
+
 impl Args {
+    /// How the replanner reacts to moving obstacles.
+    pub fn replan_config(&self) -> ReplanConfig {
+        ReplanConfig {
+            latency_s: self.budget_ms / 1e3,
+            model: self.prediction,
+            cap: self.prediction_cap_m,
+            evade_horizon_s: self.evade_horizon_s,
+            horizon_s: self.horizon_s,
+            standoff_margin: self.standoff_margin_m,
+            motion_periods: self.motion_periods,
+            early_evals: self.early_evals,
+            ..ReplanConfig::default()
+        }
+    }
+
     /// The planning budget of one cycle.
     pub fn budget(&self) -> Budget {
         Budget::Time(Duration::from_secs_f64(self.budget_ms / 1e3))
@@ -70,11 +120,18 @@ mod tests {
             (50.0, 3, 1.5)
         );
         assert_eq!(sut.budget(), Budget::Time(Duration::from_millis(50)));
+        let mut expected = ReplanConfig::default();
+        expected.motion_periods = 1.5;
+        assert_eq!(
+            sut.replan_config(),
+            expected,
+            "the flags' defaults are the library's"
+        );
     }
 
     #[test]
     fn out_of_range_values_are_rejected_naming_the_flag() {
-        let cases: [&[&str]; 8] = [
+        let cases: [&[&str]; 11] = [
             &["--motion-periods", "-1"],
             &["--motion-periods", "nan"],
             &["--budget-ms", "0"],
@@ -83,6 +140,9 @@ mod tests {
             &["--namespace", "a/b"],
             &["--start", "1,2,3"],
             &["--agents", "3"],
+            &["--prediction", "psychic"],
+            &["--evade-horizon-s", "-1"],
+            &["--early-evals", "2000000"],
         ];
         for case in cases {
             let err = parse(case).unwrap_err();

@@ -21,7 +21,7 @@ use ipc_types::{Goal, ObstacleSnapshot, PlannedPath, RobotState, now_ns};
 use node_runtime::transport::{Inbox, Svc, Topic, iceoryx_config, open_node};
 use planner::Planner;
 use planner::replan::publish;
-use planner::replan::{Cycle, Missed, Rejected, Replanner, Skip};
+use planner::replan::{Attempt, Cycle, Missed, Rejected, Replanner, Skip};
 use planner_daemon::flags::ROBOT_CLEARANCE;
 use tracing::{debug, info, trace, warn};
 
@@ -43,7 +43,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.planner.seed,
     )?;
     let replanner = Replanner::new(planner, args.budget(), scenario.start, scenario.goal)
-        .with_motion_periods(args.motion_periods);
+        .with_config(args.replan_config());
     let stale_after = args.stale_after(&scenario);
 
     let config = iceoryx_config(args.node.iox_prefix.as_deref())?;
@@ -130,6 +130,7 @@ struct Wake {
 /// What has been logged already (WARN once per streak or outage, INFO once per idle period).
 #[derive(Debug, Default)]
 struct LogState {
+    last_status: u32,
     idle: bool,
     waiting_logged: bool,
     overrun_warned: bool,
@@ -249,31 +250,34 @@ impl Daemon<'_> {
 
     fn replan(&mut self) {
         self.take_state();
-        match self.replanner.skip() {
-            Some(Skip::Reached) => {
+        // A snapshot that cuts the current path gets a safe path at once, the full plan after.
+        if let Some(early) = self.replanner.plan_early() {
+            self.publish(&early);
+        }
+        match self.replanner.plan() {
+            Ok(attempt) => {
+                self.log.idle = false;
+                self.publish(&attempt);
+            }
+            Err(Skip::Reached) => {
                 if !self.log.idle {
                     self.log.idle = true;
                     info!(
                         goal_seq = self.replanner.goal().seq,
-                        "goal reached: idle until a new goal"
+                        "goal reached: watching for threats until a new goal"
                     );
                 }
-                return;
             }
-            Some(reason) => {
-                debug!(?reason, "not planning");
-                return;
-            }
-            None => self.log.idle = false,
+            Err(reason) => debug!(?reason, "not planning"),
         }
-        let Some(attempt) = self.replanner.plan() else {
-            return;
-        };
+    }
+
+    fn publish(&mut self, attempt: &Attempt) {
         if let Err(e) = &attempt.result {
             warn!("planning failed: {e:#}");
         }
         let header = self.paths.next_header();
-        let cycle = self.replanner.finish(&attempt, header);
+        let cycle = self.replanner.finish(attempt, header);
         self.log_cycle(&cycle);
         self.send(&cycle.msg);
     }
@@ -290,12 +294,28 @@ impl Daemon<'_> {
             length = msg.length_m,
             planning_ms,
             status,
+            phase = if msg.phase == ipc_types::PATH_PHASE_EARLY {
+                "early"
+            } else {
+                "final"
+            },
             obstacles_seq = msg.obstacles_seq,
             "planned"
         );
+        let reason = ipc_types::path_reason_name(msg.reason).unwrap_or("?");
+        if msg.status != self.log.last_status
+            && matches!(msg.status, ipc_types::PATH_STANDOFF | ipc_types::PATH_EVADE)
+        {
+            info!(
+                status,
+                reason, "the robot is sent to a standoff or evasion point"
+            );
+        }
+        self.log.last_status = msg.status;
         if cycle.bad_streak_started {
             warn!(
                 status,
+                reason,
                 min_clearance_m = msg.min_clearance_m,
                 cost = msg.cost,
                 "path is not collision-free (warned once per streak)"

@@ -247,7 +247,7 @@ impl Driver {
         if let Some(snapshot) = (ports.obstacles.drain_latest())
             .and_then(|m| checks.admit(Source::Obstacles, m, now_ns()))
         {
-            self.sim.set_obstacles(snapshot.discs());
+            self.sim.set_snapshot(&snapshot);
         }
     }
 

@@ -1,0 +1,295 @@
+//! One planning call of the replanner and the message it becomes: [`Replanner::plan`] (the
+//! final answer of a cycle), [`Replanner::plan_early`] (a quick safe path when a snapshot
+//! invalidates the current one) and [`Replanner::message`] (statuses by intent).
+
+use std::time::Duration;
+
+use ipc_types::{
+    ALGORITHM_EXACT, Disc, Header, PATH_EVADE, PATH_OK, PATH_PHASE_EARLY, PATH_PHASE_FINAL,
+    PATH_REASON_START_COVERED, PATH_REASON_THREATENED, PATH_STANDOFF, PATH_UNSAFE, PlannedPath,
+    Point2, path_is_followable,
+};
+
+use super::publish::{self, Provenance, Timing};
+use super::target::segment_points;
+use super::{Replanner, Skip};
+use crate::optim::Budget;
+use crate::path::{PathEval, min_clearance, travel_duration};
+use crate::plan::{Plan, PlanError, World};
+
+/// Waypoints of an evasive segment.
+const EVASION_POINTS: usize = 12;
+
+/// What a planning call is for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Intent {
+    /// The goal.
+    Goal,
+    /// A standoff point near a goal that is covered (or walled in), and why
+    /// (`PATH_REASON_GOAL_COVERED` or `PATH_REASON_GOAL_WALLED_IN`).
+    Standoff {
+        /// Where to wait.
+        to: Point2,
+        /// Why the goal cannot be planned to.
+        reason: u32,
+    },
+    /// A point to evade to.
+    Evade {
+        /// Where to go.
+        to: Point2,
+    },
+}
+
+/// One planning call, ready to become a message.
+#[derive(Debug)]
+pub struct Attempt {
+    /// The planner's answer (an evasion is a straight segment, not an optimizer's plan).
+    pub result: Result<Plan, PlanError>,
+    /// What it was for.
+    pub intent: Intent,
+    phase: u32,
+    start: Point2,
+    target: Point2,
+    provenance: Provenance,
+}
+
+impl Attempt {
+    /// The planner's own measure of the call (zero for a call that could not run).
+    pub fn elapsed(&self) -> Duration {
+        self.result.as_ref().map_or(Duration::ZERO, |p| p.elapsed)
+    }
+
+    /// `PATH_PHASE_FINAL` or `PATH_PHASE_EARLY`.
+    pub fn phase(&self) -> u32 {
+        self.phase
+    }
+
+    /// Where the path ends: the goal, the standoff or the evasion point.
+    pub fn target(&self) -> Point2 {
+        self.target
+    }
+}
+
+impl Replanner {
+    /// The cycle's final planning call on the last snapshot, or why there is none. A plan
+    /// that cannot be followed (unsafe, no path) while an obstacle's region is about to
+    /// reach the robot gives way to an evasion: the robot must not stop in the way.
+    pub fn plan(&mut self) -> Result<Attempt, Skip> {
+        let intent = self.decide()?;
+        if let Intent::Evade { to } = intent {
+            return Ok(self.evasion_attempt(to));
+        }
+        self.inner = self.guard.guarded(self.budget);
+        let budget = match self.inner {
+            Budget::Time(d) => Budget::Time(d.saturating_sub(self.early_spent)),
+            other => other,
+        };
+        let attempt = self.planner_attempt(intent, budget, PATH_PHASE_FINAL);
+        let status = self
+            .message(&attempt, Header::default(), Duration::ZERO)
+            .status;
+        if !path_is_followable(status)
+            && let Some(to) = self.evasion_target()
+        {
+            return Ok(self.evasion_attempt(to));
+        }
+        Ok(attempt)
+    }
+
+    /// A quick path when the last snapshot makes the current path unsafe: the robot's path
+    /// from where it stands goes deeper into an inflated obstacle than the robot is. `None`
+    /// when the current path is still safe, when there is none to follow, when early paths
+    /// are off, or when the robot must evade (an evasion is quick by itself).
+    pub fn plan_early(&mut self) -> Option<Attempt> {
+        let snap = self.snapshot.as_ref()?;
+        let last = self.last_path.as_ref()?;
+        if self.cfg.early_evals == 0
+            || !path_is_followable(last.status)
+            || last.obstacles_seq == snap.header.seq
+        {
+            return None;
+        }
+        let clearance = self.planner.config().path.clearance;
+        let inflated: Vec<Disc> = snap
+            .obstacles
+            .iter()
+            .map(|m| m.disc.inflated(clearance))
+            .collect();
+        let here = self.pose().position();
+        let points: Vec<Point2> = last.points().collect();
+        let from = nearest_index(&points, here);
+        let mut ahead = vec![here];
+        ahead.extend_from_slice(&points[from..]);
+        let start_gap = min_clearance(&[here], &inflated).min(0.0);
+        if min_clearance(&ahead, &inflated) >= start_gap - 1e-6 {
+            return None;
+        }
+        let intent = self.decide().ok()?;
+        if matches!(intent, Intent::Evade { .. }) {
+            return None;
+        }
+        let budget = Budget::Evaluations(self.cfg.early_evals);
+        Some(self.planner_attempt(intent, budget, PATH_PHASE_EARLY))
+    }
+
+    /// The planner's call for `intent` (the goal or a standoff point) within `budget`.
+    fn planner_attempt(&mut self, intent: Intent, budget: Budget, phase: u32) -> Attempt {
+        let start = self.pose().position();
+        let target = match intent {
+            Intent::Standoff { to, .. } | Intent::Evade { to } => to,
+            Intent::Goal => self.goal.point,
+        };
+        let clearance = self.planner.config().path.clearance;
+        let discs = self.motion.grown(start, target, clearance).to_vec();
+        let world = World {
+            start,
+            goal: target,
+            obstacles: &discs,
+        };
+        let motion = self.motion();
+        self.planner.set_motion(motion);
+        let mut result = self.planner.plan(&world, budget);
+        // The growth may close a gap that is open: "no path" is the real field's answer.
+        let real: Vec<Disc> = self.real_discs();
+        if let Ok(plan) = &mut result
+            && plan.exact_length.is_none()
+            && discs != real
+        {
+            let real_world = World {
+                obstacles: &real,
+                ..world
+            };
+            plan.exact_length = self.planner.exact_length(&real_world);
+        }
+        Attempt {
+            result,
+            intent,
+            phase,
+            start,
+            target,
+            provenance: self.provenance(),
+        }
+    }
+
+    /// The straight evasive segment from the robot to `to`.
+    fn evasion_attempt(&mut self, to: Point2) -> Attempt {
+        let start = self.pose().position();
+        let clearance = self.planner.config().path.clearance;
+        let inflated: Vec<Disc> = self
+            .real_discs()
+            .iter()
+            .map(|d| d.inflated(clearance))
+            .collect();
+        let waypoints = segment_points(start, to, EVASION_POINTS);
+        let length = start.dist(to);
+        let min = min_clearance(&waypoints, &inflated);
+        let plan = Plan {
+            z: Vec::new(),
+            eval: PathEval {
+                cost: length,
+                length,
+                violation: 0.0,
+                duration: travel_duration(&waypoints, self.cfg.agility.v, self.cfg.agility.w),
+                min_clearance: min,
+                feasible: true,
+                collision_free: min >= 0.0,
+            },
+            exact_length: Some(length),
+            waypoints,
+            evals: 0,
+            iterations: 0,
+            elapsed: Duration::ZERO,
+            convergence: Vec::new(),
+        };
+        Attempt {
+            result: Ok(plan),
+            intent: Intent::Evade { to },
+            phase: PATH_PHASE_FINAL,
+            start,
+            target: to,
+            provenance: self.provenance(),
+        }
+    }
+
+    /// The last snapshot's discs as received.
+    pub(super) fn real_discs(&self) -> Vec<Disc> {
+        self.snapshot
+            .as_ref()
+            .map_or_else(Vec::new, |s| s.obstacles.iter().map(|m| m.disc).collect())
+    }
+
+    fn provenance(&self) -> Provenance {
+        Provenance {
+            obstacles: self
+                .snapshot
+                .as_ref()
+                .map_or_else(Header::default, |s| s.header),
+            state: self.state.map(|s| s.header),
+            goal_seq: self.goal.seq,
+        }
+    }
+
+    /// The message of `attempt`, which took `planning`: the publish rules of [`publish`]
+    /// judge the path against the snapshot as received (inflated by the clearance); a
+    /// collision-free path to a standoff point is `PATH_STANDOFF`, an evasive segment that
+    /// is collision-free (or leaves the obstacle the robot is in) is `PATH_EVADE`.
+    pub(super) fn message(
+        &self,
+        attempt: &Attempt,
+        header: Header,
+        planning: Duration,
+    ) -> PlannedPath {
+        let timing = Timing {
+            planning_ns: u64::try_from(planning.as_nanos()).unwrap_or(u64::MAX),
+            budget_ns: self
+                .budget
+                .time()
+                .map_or(0, |d| u64::try_from(d.as_nanos()).unwrap_or(u64::MAX)),
+        };
+        let real = self.real_discs();
+        let world = World {
+            start: attempt.start,
+            goal: attempt.target,
+            obstacles: &real,
+        };
+        let cfg = self.planner.config();
+        let mut msg = match &attempt.result {
+            Ok(plan) => publish::path_message(
+                header,
+                plan,
+                &world,
+                cfg.path.clearance,
+                cfg.algorithm,
+                &attempt.provenance,
+                timing,
+            ),
+            Err(_) => publish::failed_message(header, &attempt.provenance, timing),
+        };
+        match attempt.intent {
+            Intent::Standoff { reason, .. } if msg.status == PATH_OK => {
+                msg.status = PATH_STANDOFF;
+                msg.reason = reason;
+            }
+            Intent::Evade { .. }
+                if msg.status == PATH_OK
+                    || (msg.status == PATH_UNSAFE && msg.reason == PATH_REASON_START_COVERED) =>
+            {
+                msg.status = PATH_EVADE;
+                msg.reason = PATH_REASON_THREATENED;
+                msg.algorithm = ALGORITHM_EXACT;
+            }
+            _ => {}
+        }
+        msg.phase = attempt.phase;
+        msg
+    }
+}
+
+/// Index of the point of `points` nearest `p` (0 for no points).
+fn nearest_index(points: &[Point2], p: Point2) -> usize {
+    points
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.dist(p).total_cmp(&b.1.dist(p)))
+        .map_or(0, |(i, _)| i)
+}

@@ -1,0 +1,241 @@
+//! What to plan on the current snapshot: evade, stand off, the goal, or nothing (see the
+//! [`super`] docs for the rules), and where the standoff point is.
+
+use std::collections::VecDeque;
+
+use ipc_types::{
+    Disc, Point2, ROBOT_REACHED, ROBOT_SAFETY_STOP, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE,
+    ROBOT_STOPPED_UNSAFE, ROBOT_WAITING, RobotState,
+};
+
+use super::target::{Evasion, evasion};
+use super::{Intent, Replanner, SAME_GOAL, Skip};
+use crate::plan::World;
+
+/// Grid step of the reachability search for a standoff point (m).
+const STANDOFF_GRID: f64 = 0.15;
+/// Standoff points confirmed by the exact solver before giving up.
+const STANDOFF_TRIES: usize = 8;
+/// A robot slower than this (m/s) and turning slower than this (rad/s) stands still.
+const STILL: (f64, f64) = (0.02, 0.1);
+/// The last standoff point is kept while it is at most this much farther from the goal
+/// than the best one (m), so the robot does not chase every step of the obstacle.
+const STANDOFF_HYSTERESIS: f64 = 0.2;
+
+/// True when the robot does not move along a path: stopped for any reason, waiting, at its
+/// goal, or simply still.
+pub fn standing(s: &RobotState) -> bool {
+    let stopped = ROBOT_REACHED
+        | ROBOT_WAITING
+        | ROBOT_SAFETY_STOP
+        | ROBOT_STOPPED_STALE
+        | ROBOT_STOPPED_UNSAFE
+        | ROBOT_STOPPED_NO_PATH;
+    s.status & stopped != 0 || (s.v_mps.abs() < STILL.0 && s.omega_radps.abs() < STILL.1)
+}
+
+impl Replanner {
+    /// What to plan now, or why nothing.
+    pub(super) fn decide(&mut self) -> Result<Intent, Skip> {
+        if self.snapshot.is_none() {
+            return Err(Skip::NoSnapshot);
+        }
+        if self.outage {
+            return Err(Skip::Outage);
+        }
+        if self.state.as_ref().is_some_and(standing)
+            && let Some(to) = self.evasion_target()
+        {
+            return Ok(Intent::Evade { to });
+        }
+        if self.reached() {
+            return Err(Skip::Reached);
+        }
+        let pose = self.pose();
+        let clearance = self.planner.config().path.clearance;
+        let discs = self.real_discs();
+        let goal = self.goal.point;
+        let start = pose.position();
+        let inside = |p: Point2| discs.iter().any(|d| d.inflated(clearance).contains(p));
+        let reason = if inside(goal) {
+            ipc_types::PATH_REASON_GOAL_COVERED
+        } else if !inside(start) && self.exact(start, goal, &discs).is_none() {
+            ipc_types::PATH_REASON_GOAL_WALLED_IN
+        } else {
+            self.last_standoff = None;
+            return Ok(Intent::Goal);
+        };
+        match self.standoff_point(start, goal, &discs) {
+            Some(to) => {
+                self.last_standoff = Some(to);
+                Ok(Intent::Standoff { to, reason })
+            }
+            None => Ok(Intent::Goal),
+        }
+    }
+
+    /// Where to evade to, when an obstacle's region reaches the robot where it stands within
+    /// the evasion horizon and a nearby point is safer; counts the snapshots on which none is
+    /// ([`Replanner::trapped`]).
+    pub(super) fn evasion_target(&mut self) -> Option<Point2> {
+        let snap = self.snapshot.as_ref()?;
+        if self.cfg.evade_horizon_s <= 0.0 {
+            return None;
+        }
+        let pred = self.prediction()?;
+        let pose = self.pose();
+        let clearance = self.planner.config().path.clearance;
+        let bounds = self.planner.config().bounds;
+        let horizon = self.cfg.evade_horizon_s;
+        let goal = self.goal.point;
+        match evasion(
+            &pred,
+            &snap.obstacles,
+            pose,
+            goal,
+            clearance,
+            bounds,
+            self.cfg.agility,
+            horizon,
+        ) {
+            Some(Evasion { to, .. }) => Some(to),
+            None => {
+                let gap = pred.worst_gap(&snap.obstacles, pose.position(), clearance, 0.0, horizon);
+                let seq = Some(snap.header.seq);
+                if gap < 0.0 && self.trapped_on != seq {
+                    self.trapped += 1;
+                    self.trapped_on = seq;
+                }
+                None
+            }
+        }
+    }
+
+    /// True when the robot reports the current goal reached.
+    fn reached(&self) -> bool {
+        self.state.is_some_and(|s| {
+            s.has(ROBOT_REACHED)
+                && s.goal_seq == self.goal.seq
+                && s.goal()
+                    .is_some_and(|g| g.dist(self.goal.point) <= SAME_GOAL)
+        })
+    }
+
+    /// The exact shortest path's length from `a` to `b` among `discs` (inflated by the
+    /// planner's clearance).
+    fn exact(&mut self, a: Point2, b: Point2, discs: &[Disc]) -> Option<f64> {
+        let world = World {
+            start: a,
+            goal: b,
+            obstacles: discs,
+        };
+        self.planner.exact_length(&world)
+    }
+
+    /// The free point nearest `goal` that the robot at `start` can reach: free means more
+    /// than the clearance, plus what the speed bound covers within the evasion horizon (so a
+    /// robot waiting there does not evade at once), plus the standoff margin from every
+    /// obstacle; reachable is found on a grid, then confirmed by the exact solver. The last standoff point is kept while
+    /// it is still free and nearly as near.
+    fn standoff_point(&mut self, start: Point2, goal: Point2, discs: &[Disc]) -> Option<Point2> {
+        // Beyond the reach that would make a robot standing there evade, plus the margin.
+        let reach = self.prediction().map_or(0.0, |p| {
+            (p.speed_bound * self.cfg.evade_horizon_s).min(p.cap)
+        });
+        let free = self.planner.config().path.clearance + reach + self.cfg.standoff_margin;
+        let bounds = self.planner.config().bounds;
+        let mut candidates = reachable_by_nearness(start, goal, discs, free, bounds);
+        if let (Some(last), Some(best)) = (self.last_standoff, candidates.first())
+            && discs.iter().all(|d| last.dist(d.centre()) >= d.r + free)
+            && last.dist(goal) <= best.dist(goal) + STANDOFF_HYSTERESIS
+        {
+            candidates.insert(0, last);
+        }
+        candidates
+            .into_iter()
+            .take(STANDOFF_TRIES)
+            .find(|&q| self.exact(start, q, discs).is_some())
+    }
+}
+
+/// Grid points (step [`STANDOFF_GRID`]) within `bounds`, more than `free` from every disc,
+/// connected to `start` through such points, nearest `goal` first.
+pub fn reachable_by_nearness(
+    start: Point2,
+    goal: Point2,
+    discs: &[Disc],
+    free: f64,
+    bounds: [f64; 2],
+) -> Vec<Point2> {
+    let [lb, ub] = bounds;
+    let n = (((ub - lb) / STANDOFF_GRID).floor() as usize + 1).min(4096);
+    let at = |i: usize| lb + i as f64 * STANDOFF_GRID;
+    let is_free = |i: usize, j: usize| {
+        let p = Point2::new(at(i), at(j));
+        discs.iter().all(|d| p.dist(d.centre()) > d.r + free)
+    };
+    let cell = |v: f64| (((v - lb) / STANDOFF_GRID).round().max(0.0) as usize).min(n - 1);
+    // Each cell is tested once: `seen` cells are queued (free, or the start's own cell).
+    let mut seen = vec![false; n * n];
+    let mut queue = VecDeque::new();
+    let first = (cell(start.x), cell(start.y));
+    seen[first.1 * n + first.0] = true;
+    queue.push_back((first.0, first.1, is_free(first.0, first.1)));
+    let mut out = Vec::new();
+    while let Some((i, j, free_here)) = queue.pop_front() {
+        if free_here {
+            out.push(Point2::new(at(i), at(j)));
+        }
+        for (di, dj) in [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)] {
+            let (a, b) = (i as i64 + di, j as i64 + dj);
+            if a < 0 || b < 0 || a >= n as i64 || b >= n as i64 {
+                continue;
+            }
+            let (a, b) = (a as usize, b as usize);
+            if !seen[b * n + a] {
+                seen[b * n + a] = true;
+                if is_free(a, b) {
+                    queue.push_back((a, b, true));
+                }
+            }
+        }
+    }
+    out.sort_by(|a, b| a.dist(goal).total_cmp(&b.dist(goal)));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_nearest_reachable_point_of_a_covered_goal_is_outside_its_disc() {
+        let discs = [Disc::new(5.0, 5.0, 1.0)];
+        let c = reachable_by_nearness(
+            Point2::new(0.0, 0.0),
+            Point2::new(5.0, 5.0),
+            &discs,
+            0.5,
+            [-10.0, 10.0],
+        );
+        let d = c[0].dist(Point2::new(5.0, 5.0));
+        assert!((1.5..1.5 + 0.15).contains(&d), "{d}");
+    }
+
+    #[test]
+    fn a_walled_in_goal_is_approached_from_outside_the_wall() {
+        // A ring of overlapping discs (radius 2.5 around (5, 5)) walls the goal in.
+        let ring: Vec<Disc> = (0..16)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / 16.0;
+                Disc::new(5.0 + 2.5 * a.cos(), 5.0 + 2.5 * a.sin(), 0.8)
+            })
+            .collect();
+        let goal = Point2::new(5.0, 5.0);
+        let c = reachable_by_nearness(Point2::new(-5.0, -5.0), goal, &ring, 0.3, [-10.0, 10.0]);
+        // Outside the ring (in a notch between two discs at worst), and free.
+        let d = c[0].dist(goal);
+        assert!(d > 2.5 && d < 2.5 + 0.8 + 0.3 + 0.3, "{d}");
+        assert!(ring.iter().all(|r| c[0].dist(r.centre()) > r.r + 0.3));
+    }
+}

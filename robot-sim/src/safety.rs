@@ -1,0 +1,239 @@
+//! The reactive safety layer between the follower and the wheels, as a real robot's
+//! controller has one (Nav2's collision monitor, say): every control tick it looks at the
+//! next fraction of a second of the commanded motion and at each obstacle's predicted
+//! position, and slows the robot down — or stops it — before the two would meet.
+//!
+//! The robot's motion ahead is the commanded twist held for [`SafetyParams::look_ahead_s`]
+//! (the exact arc of the drive), the obstacles' positions the snapshot's centres moved by
+//! their velocity estimates for the snapshot's age plus the time ahead. When the robot disc
+//! (grown by `margin`) would come within reach of an obstacle, the layer tries the same
+//! arc at lower speeds ([`SCALES`], down to a stop) and takes the one whose smallest
+//! predicted gap is the largest — the fastest of equals. Slowing down is only done when it
+//! helps: an obstacle that closes in whatever the robot does is left to the planner, which
+//! makes a standing robot evade (stopping in its way would only wait for the contact).
+//! Turning in place is left alone (it moves no part of the disc). Pure: the caller passes
+//! the time.
+
+use ipc_types::{MovingDisc, Pose2};
+
+use crate::kinematics::{DiffDrive, Twist};
+
+/// Steps of the look-ahead.
+const STEPS: usize = 10;
+/// The speed scales tried, fastest first.
+pub const SCALES: [f64; 5] = [1.0, 0.75, 0.5, 0.25, 0.0];
+
+/// Tuning of the safety layer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SafetyParams {
+    /// How far ahead the motion is checked (s), > 0; 0.5.
+    pub look_ahead_s: f64,
+    /// A predicted contact this soon stops the robot (s), in [0, look_ahead_s]; 0.2.
+    pub stop_within_s: f64,
+    /// Extra distance kept from an obstacle beyond the robot's radius (m), >= 0; 0.02.
+    pub margin: f64,
+    /// Trust the obstacles' velocity estimates (their centres move with them); `false` (the
+    /// default): an obstacle may be anywhere its speed bound reaches, around its snapshot
+    /// position — the safe reading when obstacles change direction at will.
+    pub use_velocity: bool,
+}
+
+impl Default for SafetyParams {
+    fn default() -> Self {
+        Self {
+            look_ahead_s: 0.5,
+            stop_within_s: 0.2,
+            margin: 0.02,
+            use_velocity: false,
+        }
+    }
+}
+
+/// What the safety layer did to a command.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limited {
+    /// The command to apply.
+    pub twist: Twist,
+    /// The speed was reduced.
+    pub slowed: bool,
+    /// The speed was set to zero.
+    pub stopped: bool,
+}
+
+/// The safety layer of a robot of one radius on one drive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SafetyLayer {
+    params: SafetyParams,
+    drive: DiffDrive,
+    robot_radius: f64,
+}
+
+impl SafetyLayer {
+    /// A layer for a robot disc of `robot_radius` (m) on `drive`; invalid parameters are
+    /// clamped into their ranges (a layer must never fail to exist).
+    pub fn new(params: SafetyParams, drive: DiffDrive, robot_radius: f64) -> Self {
+        let look_ahead_s = if params.look_ahead_s.is_finite() && params.look_ahead_s > 0.0 {
+            params.look_ahead_s
+        } else {
+            SafetyParams::default().look_ahead_s
+        };
+        Self {
+            params: SafetyParams {
+                look_ahead_s,
+                stop_within_s: params.stop_within_s.clamp(0.0, look_ahead_s),
+                margin: params.margin.max(0.0),
+                use_velocity: params.use_velocity,
+            },
+            drive,
+            robot_radius: robot_radius.max(0.0),
+        }
+    }
+
+    /// `cmd` limited for a robot at `pose` among `obstacles`, whose snapshot is `age_s`
+    /// seconds old and bounds their speed by `speed_bound` (m/s).
+    pub fn limit(
+        &self,
+        pose: Pose2,
+        cmd: Twist,
+        obstacles: &[MovingDisc],
+        age_s: f64,
+        speed_bound: f64,
+    ) -> Limited {
+        let free = Limited {
+            twist: cmd,
+            slowed: false,
+            stopped: false,
+        };
+        if cmd.v == 0.0 || obstacles.is_empty() {
+            return free;
+        }
+        let age = age_s.max(0.0);
+        let bound = if self.params.use_velocity {
+            0.0
+        } else {
+            speed_bound.max(0.0)
+        };
+        let gap = |scale: f64| self.worst_gap(pose, cmd, scale, obstacles, age, bound);
+        let full = gap(1.0);
+        if full >= 0.0 {
+            return free;
+        }
+        let (scale, best) = SCALES
+            .iter()
+            .map(|&s| (s, gap(s)))
+            .fold((1.0, full), |b, c| if c.1 > b.1 { c } else { b });
+        if scale >= 1.0 || best <= full {
+            return free;
+        }
+        Limited {
+            // The same curvature at the lower speed.
+            twist: Twist {
+                v: cmd.v * scale,
+                w: cmd.w * scale,
+            },
+            slowed: true,
+            stopped: scale == 0.0,
+        }
+    }
+
+    /// The smallest predicted gap (m) between the robot disc (grown by the margin) and the
+    /// obstacles over the look-ahead, holding `cmd` scaled by `scale`; the obstacles grow at
+    /// `bound` (0 when their velocities move them instead).
+    fn worst_gap(
+        &self,
+        pose: Pose2,
+        cmd: Twist,
+        scale: f64,
+        obstacles: &[MovingDisc],
+        age: f64,
+        bound: f64,
+    ) -> f64 {
+        let dt = self.params.look_ahead_s / STEPS as f64;
+        let reach = self.robot_radius + self.params.margin;
+        let mut at = pose;
+        let mut worst = f64::INFINITY;
+        for k in 1..=STEPS {
+            at = self.drive.step(at, cmd.v * scale, cmd.w * scale, dt);
+            let t = age + k as f64 * dt;
+            for m in obstacles {
+                let c = if bound > 0.0 || !self.params.use_velocity {
+                    m.disc.centre()
+                } else {
+                    m.centre_at(t)
+                };
+                worst = worst.min(at.position().dist(c) - m.disc.r - reach - bound * t);
+            }
+        }
+        worst
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ipc_types::Disc;
+
+    fn layer() -> SafetyLayer {
+        SafetyLayer::new(SafetyParams::default(), DiffDrive::default(), 0.2)
+    }
+
+    const AHEAD: Twist = Twist { v: 0.5, w: 0.0 };
+
+    #[test]
+    fn an_obstacle_far_ahead_changes_nothing() {
+        let o = [MovingDisc::still(Disc::new(3.0, 0.0, 0.5))];
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &o, 0.0, 0.0);
+        assert_eq!(l.twist, AHEAD);
+        assert!(!l.slowed && !l.stopped);
+    }
+
+    #[test]
+    fn a_still_obstacle_ahead_stops_the_robot_short_of_it() {
+        // Edge at 0.9 m, reach 0.22 m: met after 0.68 m, beyond the 0.5 s look-ahead.
+        let far = [MovingDisc::still(Disc::new(1.4, 0.0, 0.5))];
+        assert!(
+            !layer()
+                .limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &far, 0.0, 0.0)
+                .slowed
+        );
+        // Edge at 0.4 m: full speed would close 0.25 m of the 0.18 m left; slower keeps it.
+        let near = [MovingDisc::still(Disc::new(0.9, 0.0, 0.5))];
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &near, 0.0, 0.0);
+        assert!(l.slowed && l.twist.v < 0.5, "{l:?}");
+        // Edge at 0.3 m: only a stop keeps the robot out of reach.
+        let touching = [MovingDisc::still(Disc::new(0.75, 0.0, 0.5))];
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &touching, 0.0, 0.0);
+        assert!(l.stopped && l.twist.v == 0.0, "{l:?}");
+    }
+
+    #[test]
+    fn an_obstacle_that_closes_in_anyway_does_not_stop_the_robot() {
+        // Coming head-on faster than the robot can keep away: a stop only waits for it, so
+        // the layer keeps the speed that keeps the gap largest.
+        let chasing = [MovingDisc::new(Disc::new(-0.9, 0.0, 0.5), 0.8, 0.0)];
+        let trusting = SafetyLayer::new(
+            SafetyParams {
+                use_velocity: true,
+                ..SafetyParams::default()
+            },
+            DiffDrive::default(),
+            0.2,
+        );
+        let l = trusting.limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &chasing, 0.0, 0.8);
+        assert_eq!(l.twist, AHEAD, "running away at full speed is best");
+        // The bound reading: the obstacle may be anywhere within 0.8 m/s of where it was.
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &chasing, 0.0, 0.8);
+        assert_eq!(l.twist, AHEAD, "driving away is never limited");
+    }
+
+    #[test]
+    fn driving_away_from_a_close_obstacle_is_never_limited() {
+        let behind = [MovingDisc::still(Disc::new(-0.65, 0.0, 0.5))];
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &behind, 0.0, 0.5);
+        assert_eq!(l.twist, AHEAD);
+        // Turning in place is left alone.
+        let turn = Twist { v: 0.0, w: 3.0 };
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), turn, &behind, 0.0, 0.5);
+        assert_eq!(l.twist, turn);
+    }
+}
