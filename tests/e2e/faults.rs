@@ -448,16 +448,19 @@ fn kill_restart_cycles_leave_no_growing_set_of_shared_memory_files() {
     );
     assert_eq!(run.reason, "done", "counts so far: {counts:?}");
     // The count jitters by a few entries with the timing of the dead node's cleanup (a
-    // restarted node's files present or not yet); a leak grows it by at least one per cycle.
-    let early = counts[..5].iter().copied().max().unwrap_or(0);
-    let late = counts[counts.len() - 5..]
-        .iter()
-        .copied()
-        .max()
-        .unwrap_or(0);
+    // restarted node's files present or not yet, 113-116 here); a leak grows it by at least
+    // one per cycle, 20 over the run. So the typical (median) count of the last seven cycles
+    // must not exceed the largest of the first seven.
+    let median = |c: &[usize]| {
+        let mut c = c.to_vec();
+        c.sort_unstable();
+        c[c.len() / 2]
+    };
+    let early = counts[..7].iter().copied().max().unwrap_or(0);
+    let late = median(&counts[counts.len() - 7..]);
     assert!(
         late <= early,
-        "entries grew from at most {early} (cycles 1-5) to {late} (last 5 cycles): {counts:?}"
+        "entries grew from at most {early} (cycles 1-7) to a median of {late} (last 7 cycles): {counts:?}"
     );
     assert_clean_exits(&run);
     // After a clean shutdown only the per-prefix management file may stay.

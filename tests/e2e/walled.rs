@@ -1,12 +1,16 @@
-//! The goal walled in by a ring of overlapping discs: the planner says so (`PATH_NO_PATH`),
-//! the robot stops (`ROBOT_STOPPED_NO_PATH`), the planner plans once per snapshot instead of
-//! spinning, a goal outside the ring is planned for and reached, and once the ring opens
-//! (the feed is replaced by one whose ring has a gap) the walled-in goal is reached too.
+//! The goal walled in by a ring of overlapping discs: the planner says so with a standoff
+//! path (`PATH_STANDOFF`, reason `PATH_REASON_GOAL_WALLED_IN`) to the reachable free point
+//! nearest the goal, outside the ring; the robot drives there and waits (`ROBOT_WAITING`);
+//! the planner plans once per snapshot instead of spinning; a goal outside the ring is
+//! planned for and reached, and once the ring opens (the feed is replaced by one whose ring
+//! has a gap) the walled-in goal is reached too.
 
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
-use ipc_types::{PATH_NO_PATH, PATH_OK, Point2, ROBOT_STOPPED_NO_PATH, now_ns};
+use ipc_types::{
+    PATH_OK, PATH_REASON_GOAL_WALLED_IN, PATH_STANDOFF, Point2, ROBOT_WAITING, now_ns,
+};
 use tools::observer::Record;
 use tools::proc::{Proc, cpu_seconds};
 
@@ -39,13 +43,13 @@ fn ring(gap: &[usize]) -> Vec<[f64; 3]> {
 }
 
 enum Step {
-    /// Waiting for a NO_PATH path that the robot stops on.
+    /// Waiting for the robot to wait at the end of a standoff path.
     Walled,
     /// Measuring the planner's CPU from (instant, cpu seconds, paths, snapshots).
     Cpu(Instant, f64, usize, usize),
     /// Driving to the goal outside the ring.
     Outside(u64),
-    /// The ring's goal again (seq), still walled: waiting for NO_PATH for it.
+    /// The ring's goal again (seq), still walled: waiting for a standoff path for it.
     Again(u64),
     /// The ring opened at (ns): waiting for PATH_OK for goal seq and arrival.
     Opened(u64, u64),
@@ -62,7 +66,7 @@ fn reached(rec: &Record, goal_seq: u64) -> bool {
 }
 
 #[test]
-fn walled_in_goal_gives_no_path_stops_the_robot_and_planning_resumes_when_the_way_opens() {
+fn walled_in_goal_gives_a_standoff_the_robot_waits_and_planning_resumes_when_the_way_opens() {
     let dir = TempDir::new("e2e_walled");
     let walled = dir.write(
         "walled.toml",
@@ -88,13 +92,21 @@ fn walled_in_goal_gives_no_path_stops_the_robot_and_planning_resumes_when_the_wa
             let fail = |e: String| ControlFlow::Break(e);
             match step {
                 Step::Walled => {
-                    let Some(p) = path_for(rec, 0, PATH_NO_PATH) else {
+                    let Some(p) = path_for(rec, 0, PATH_STANDOFF) else {
                         return ControlFlow::Continue(());
                     };
-                    let stopped_on_it = rec.last_state.is_some_and(|s| {
-                        s.path_seq >= p.msg.header.seq && s.has(ROBOT_STOPPED_NO_PATH)
-                    });
-                    if stopped_on_it {
+                    if p.msg.reason != PATH_REASON_GOAL_WALLED_IN {
+                        return fail(format!("standoff for reason {}", p.msg.reason));
+                    }
+                    let end = p.msg.points().last().unwrap_or_default();
+                    let c = Point2::new(CENTRE[0], CENTRE[1]);
+                    if end.dist(c) < 1.5 + 0.6 || end.dist(c) > 1.5 + 0.6 + 1.5 {
+                        return fail(format!("the standoff {end:?} is not just outside the ring"));
+                    }
+                    let waiting = rec
+                        .last_state
+                        .is_some_and(|s| s.path_seq >= p.msg.header.seq && s.has(ROBOT_WAITING));
+                    if waiting {
                         let pid = system.procs[PLANNER].pid();
                         let cpu = cpu_seconds(pid).unwrap_or(f64::NAN);
                         step = Step::Cpu(Instant::now(), cpu, rec.paths.len(), rec.snapshots.len());
@@ -110,7 +122,7 @@ fn walled_in_goal_gives_no_path_stops_the_robot_and_planning_resumes_when_the_wa
                     let snaps = rec.snapshots.len() - snaps0;
                     figures.push(format!(
                         "walled in: planner CPU {:.1} % of a core over {CPU_WINDOW:?}, {paths} \
-                     NO_PATH paths for {snaps} snapshots",
+                     STANDOFF paths for {snaps} snapshots",
                         cpu_share * 100.0
                     ));
                     if paths > snaps + 1 {
@@ -120,14 +132,13 @@ fn walled_in_goal_gives_no_path_stops_the_robot_and_planning_resumes_when_the_wa
                     }
                     if rec.paths[paths0..]
                         .iter()
-                        .any(|p| p.msg.status != PATH_NO_PATH)
+                        .any(|p| p.msg.status != PATH_STANDOFF)
                     {
-                        return fail("a path other than NO_PATH while walled in".into());
+                        return fail("a path other than STANDOFF while walled in".into());
                     }
                     let s = rec.last_state.expect("a state");
-                    let moved = (s.truth.x - START[0]).hypot(s.truth.y - START[1]);
-                    if moved > 0.05 || s.v_mps != 0.0 {
-                        return fail(format!("the robot moved {moved:.3} m while walled in"));
+                    if !s.has(ROBOT_WAITING) {
+                        return fail("the robot stopped waiting while walled in".into());
                     }
                     match control.send_goal(OUTSIDE) {
                         Ok(seq) => step = Step::Outside(seq),
@@ -147,7 +158,7 @@ fn walled_in_goal_gives_no_path_stops_the_robot_and_planning_resumes_when_the_wa
                     }
                 }
                 Step::Again(seq) => {
-                    if path_for(rec, seq, PATH_NO_PATH).is_some() {
+                    if path_for(rec, seq, PATH_STANDOFF).is_some() {
                         // The way opens: the feed now publishes the ring with a gap.
                         let open_ns = now_ns();
                         system.procs[FEED].terminate(Duration::from_secs(3));

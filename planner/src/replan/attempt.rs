@@ -19,6 +19,9 @@ use crate::plan::{Plan, PlanError, World};
 
 /// Waypoints of an evasive segment.
 const EVASION_POINTS: usize = 12;
+/// A robot this close to its standoff point (m) gets the straight segment there instead of
+/// a plan (a spline between two nearly equal points is all loops).
+const AT_STANDOFF: f64 = 0.15;
 
 /// What a planning call is for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,8 +79,12 @@ impl Replanner {
     /// reach the robot gives way to an evasion: the robot must not stop in the way.
     pub fn plan(&mut self) -> Result<Attempt, Skip> {
         let intent = self.decide()?;
-        if let Intent::Evade { to } = intent {
-            return Ok(self.evasion_attempt(to));
+        match intent {
+            Intent::Evade { to } => return Ok(self.segment_attempt(intent, to)),
+            Intent::Standoff { to, .. } if self.pose().position().dist(to) < AT_STANDOFF => {
+                return Ok(self.segment_attempt(intent, to));
+            }
+            _ => {}
         }
         self.inner = self.guard.guarded(self.budget);
         let budget = match self.inner {
@@ -91,7 +98,7 @@ impl Replanner {
         if !path_is_followable(status)
             && let Some(to) = self.evasion_target()
         {
-            return Ok(self.evasion_attempt(to));
+            return Ok(self.segment_attempt(Intent::Evade { to }, to));
         }
         Ok(attempt)
     }
@@ -171,8 +178,9 @@ impl Replanner {
         }
     }
 
-    /// The straight evasive segment from the robot to `to`.
-    fn evasion_attempt(&mut self, to: Point2) -> Attempt {
+    /// The straight segment from the robot to `to`, for `intent` (an evasion, or the last
+    /// bit to a standoff point).
+    fn segment_attempt(&mut self, intent: Intent, to: Point2) -> Attempt {
         let start = self.pose().position();
         let clearance = self.planner.config().path.clearance;
         let inflated: Vec<Disc> = self
@@ -203,7 +211,7 @@ impl Replanner {
         };
         Attempt {
             result: Ok(plan),
-            intent: Intent::Evade { to },
+            intent,
             phase: PATH_PHASE_FINAL,
             start,
             target: to,

@@ -8,7 +8,7 @@ use ipc_types::{
     ROBOT_STOPPED_UNSAFE, ROBOT_WAITING, RobotState,
 };
 
-use super::target::{Evasion, evasion};
+use super::target::{Evasion, Scene, evasion};
 use super::{Intent, Replanner, SAME_GOAL, Skip};
 use crate::plan::World;
 
@@ -57,9 +57,18 @@ impl Replanner {
         let goal = self.goal.point;
         let start = pose.position();
         let inside = |p: Point2| discs.iter().any(|d| d.inflated(clearance).contains(p));
+        let walled = if inside(start) {
+            // The exact solver needs a free start: ask the grid instead.
+            let bounds = self.planner.config().bounds;
+            reachable_by_nearness(start, goal, &discs, clearance, bounds)
+                .first()
+                .is_none_or(|q| q.dist(goal) > 2.0 * STANDOFF_GRID)
+        } else {
+            self.exact(start, goal, &discs).is_none()
+        };
         let reason = if inside(goal) {
             ipc_types::PATH_REASON_GOAL_COVERED
-        } else if !inside(start) && self.exact(start, goal, &discs).is_none() {
+        } else if walled {
             ipc_types::PATH_REASON_GOAL_WALLED_IN
         } else {
             self.last_standoff = None;
@@ -87,17 +96,13 @@ impl Replanner {
         let clearance = self.planner.config().path.clearance;
         let bounds = self.planner.config().bounds;
         let horizon = self.cfg.evade_horizon_s;
-        let goal = self.goal.point;
-        match evasion(
-            &pred,
-            &snap.obstacles,
-            pose,
-            goal,
+        let scene = Scene {
+            pred: &pred,
+            obstacles: &snap.obstacles,
             clearance,
             bounds,
-            self.cfg.agility,
-            horizon,
-        ) {
+        };
+        match evasion(&scene, pose, self.goal.point, self.cfg.agility, horizon) {
             Some(Evasion { to, .. }) => Some(to),
             None => {
                 let gap = pred.worst_gap(&snap.obstacles, pose.position(), clearance, 0.0, horizon);
@@ -145,6 +150,11 @@ impl Replanner {
         let free = self.planner.config().path.clearance + reach + self.cfg.standoff_margin;
         let bounds = self.planner.config().bounds;
         let mut candidates = reachable_by_nearness(start, goal, discs, free, bounds);
+        // Of the points nearly as near the goal as the nearest, the one nearest the robot.
+        if let Some(best) = candidates.first().map(|b| b.dist(goal)) {
+            let near = candidates.partition_point(|q| q.dist(goal) <= best + STANDOFF_HYSTERESIS);
+            candidates[..near].sort_by(|a, b| a.dist(start).total_cmp(&b.dist(start)));
+        }
         if let (Some(last), Some(best)) = (self.last_standoff, candidates.first())
             && discs.iter().all(|d| last.dist(d.centre()) >= d.r + free)
             && last.dist(goal) <= best.dist(goal) + STANDOFF_HYSTERESIS

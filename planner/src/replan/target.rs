@@ -70,6 +70,20 @@ pub struct Evasion {
     pub stay_gap: f64,
 }
 
+/// The world an evasion is chosen in: the prediction, the obstacles, the clearance and the
+/// bounds.
+#[derive(Debug, Clone, Copy)]
+pub struct Scene<'a> {
+    /// How the obstacles' regions grow.
+    pub pred: &'a Prediction,
+    /// The obstacles of the snapshot.
+    pub obstacles: &'a [MovingDisc],
+    /// The robot's clearance (m).
+    pub clearance: f64,
+    /// The field's bounds.
+    pub bounds: [f64; 2],
+}
+
 /// How fast the robot moves and turns, for the arrival times of [`evasion`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Agility {
@@ -88,15 +102,18 @@ pub struct Agility {
 /// (`stay_gap >= 0`). Among the candidates that are safe over the whole hold, the one nearest
 /// `goal` wins.
 pub fn evasion(
-    pred: &Prediction,
-    obstacles: &[MovingDisc],
+    scene: &Scene<'_>,
     pose: Pose2,
     goal: Point2,
-    clearance: f64,
-    bounds: [f64; 2],
     agility: Agility,
     hold: f64,
 ) -> Option<Evasion> {
+    let Scene {
+        pred,
+        obstacles,
+        clearance,
+        bounds,
+    } = *scene;
     let p = pose.position();
     let stay_gap = pred.worst_gap(obstacles, p, clearance, 0.0, hold);
     if stay_gap >= 0.0 {
@@ -178,6 +195,15 @@ mod tests {
     const AGILE: Agility = Agility { v: 0.5, w: 3.0 };
     const GOAL: Point2 = Point2::new(0.0, 8.0);
 
+    fn scene<'a>(pred: &'a Prediction, obstacles: &'a [MovingDisc]) -> Scene<'a> {
+        Scene {
+            pred,
+            obstacles,
+            clearance: 0.3,
+            bounds: BOUNDS,
+        }
+    }
+
     fn bound() -> Prediction {
         Prediction {
             model: Model::Bound,
@@ -208,7 +234,7 @@ mod tests {
         // The obstacle's edge is 0.4 m from the robot: within 0.3 + 0.5 of growth.
         let obstacles = [MovingDisc::still(Disc::new(1.4, 0.0, 1.0))];
         let pose = Pose2::new(0.0, 0.0, 0.0);
-        let e = evasion(&bound(), &obstacles, pose, GOAL, 0.3, BOUNDS, AGILE, 1.0).unwrap();
+        let e = evasion(&scene(&bound(), &obstacles), pose, GOAL, AGILE, 1.0).unwrap();
         assert!(e.stay_gap < 0.0 && e.gap > e.stay_gap);
         assert!(e.to.x < 0.0, "away from the obstacle: {:?}", e.to);
         // Far from every obstacle: no evasion.
@@ -223,7 +249,7 @@ mod tests {
     fn a_robot_inside_the_margin_leaves_by_heading_away() {
         let obstacles = [MovingDisc::still(Disc::new(1.2, 0.0, 1.0))];
         let pose = Pose2::new(0.0, 0.0, 0.0);
-        let e = evasion(&bound(), &obstacles, pose, GOAL, 0.3, BOUNDS, AGILE, 1.0).unwrap();
+        let e = evasion(&scene(&bound(), &obstacles), pose, GOAL, AGILE, 1.0).unwrap();
         assert!(e.to.x < 0.0, "{:?}", e.to);
     }
 

@@ -120,11 +120,9 @@ mod tests {
             (50.0, 3, 1.5)
         );
         assert_eq!(sut.budget(), Budget::Time(Duration::from_millis(50)));
-        let mut expected = ReplanConfig::default();
-        expected.motion_periods = 1.5;
         assert_eq!(
             sut.replan_config(),
-            expected,
+            ReplanConfig::default(),
             "the flags' defaults are the library's"
         );
     }
