@@ -240,7 +240,7 @@ mod tests {
         // Far from every obstacle: no evasion.
         let far = [MovingDisc::still(Disc::new(8.0, 0.0, 1.0))];
         assert_eq!(
-            evasion(&bound(), &far, pose, GOAL, 0.3, BOUNDS, AGILE, 1.0),
+            evasion(&scene(&bound(), &far), pose, GOAL, AGILE, 1.0),
             None
         );
     }

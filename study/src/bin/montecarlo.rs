@@ -235,7 +235,7 @@ fn config(a: &Args) -> Result<StudyConfig, String> {
             dt: a.dt,
             replan_period_s: a.replan_period_s,
             warm_start: !a.cold_replans,
-            ..dynamic_defaults(&a)
+            ..dynamic_defaults(a)
         },
         jobs,
         figure_trial: a.figure_trial,
