@@ -6,7 +6,9 @@
 //!   [`robot_state`], [`goal`], [`path`] — each starting with the [`header::Header`]
 //!   `{ seq, stamp_ns }` stamped by [`now_ns`] (`CLOCK_MONOTONIC`), each with a
 //!   `validate(now_ns)` for receivers ([`message`]);
-//! - [`service`]: the service names `replan/<namespace>/<topic>`.
+//! - [`service`]: the service names `replan/<namespace>/<topic>` and the service settings;
+//! - [`layout`]: all of the above as a table, which the C header (`include/replan.h`) and the
+//!   Python example are checked against.
 //!
 //! The iceoryx2 plumbing (nodes, ports, wake-ups) is the `node-runtime` crate's; this crate
 //! uses iceoryx2 only for the `ZeroCopySend` derive of its messages.
@@ -17,6 +19,7 @@
 
 pub mod goal;
 pub mod header;
+pub mod layout;
 pub mod message;
 pub mod obstacles;
 pub mod path;

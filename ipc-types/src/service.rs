@@ -12,6 +12,12 @@
 //!
 //! A namespace is 1 to 64 characters of `[A-Za-z0-9_-]`; two systems with different
 //! namespaces on one machine never see each other's samples.
+//!
+//! Every process creates both services with `open_or_create` and the settings below
+//! ([`HISTORY_SIZE`] ... [`EVENT_PUBLISHER_DEAD`]), so any process may start first; a peer in
+//! another language must request the same (or smaller) limits, or it cannot open a service
+//! the daemons created, and a service it created first locks the daemons out. The
+//! `node-runtime` crate applies them (`node_runtime::transport`).
 
 /// Topic of [`crate::ObstacleSnapshot`].
 pub const TOPIC_OBSTACLES: &str = "obstacles";
@@ -29,6 +35,26 @@ pub const DEFAULT_NAMESPACE: &str = "default";
 
 /// Longest accepted namespace.
 pub const MAX_NAMESPACE_LEN: usize = 64;
+
+/// Publish-subscribe `history_size`: a late subscriber gets the last sample.
+pub const HISTORY_SIZE: usize = 1;
+/// Publish-subscribe `subscriber_max_buffer_size` (safe overflow drops the oldest).
+pub const SUBSCRIBER_BUFFER: usize = 2;
+/// Publish-subscribe `enable_safe_overflow`: a full subscriber buffer drops its oldest sample.
+pub const ENABLE_SAFE_OVERFLOW: bool = true;
+/// Publishers per topic (and the event service's `max_notifiers`): the owner, a restarted
+/// owner not yet cleaned up, a launcher or test injecting, one spare.
+pub const MAX_PUBLISHERS: usize = 4;
+/// Subscribers per topic (and the event service's `max_listeners`): feed, planner, sim,
+/// launcher, soak monitor, a restarted instance, two spare.
+pub const MAX_SUBSCRIBERS: usize = 8;
+/// Nodes per service (publish-subscribe and event).
+pub const MAX_NODES: usize = 16;
+/// Event id a publisher notifies after every sample.
+pub const EVENT_NEW_SAMPLE: usize = 1;
+/// Event id iceoryx2 notifies when a dead publisher's node is cleaned up (the event
+/// service's `notifier_dead_event`).
+pub const EVENT_PUBLISHER_DEAD: usize = 2;
 
 /// A namespace or topic that cannot be part of a service name.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

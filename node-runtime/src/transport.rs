@@ -82,22 +82,12 @@ pub type Svc = ipc::Service;
 
 /// Environment variable overriding the iceoryx2 `global.prefix` (the domain).
 pub const PREFIX_ENV: &str = "REPLAN_IOX2_PREFIX";
-/// Publish-subscribe `history_size`: a late subscriber gets the last sample.
-pub const HISTORY_SIZE: usize = 1;
-/// Publish-subscribe `subscriber_max_buffer_size` (safe overflow drops the oldest).
-pub const SUBSCRIBER_BUFFER: usize = 2;
-/// Publishers (and notifiers) per topic: the owner, a restarted owner not yet cleaned up,
-/// a launcher or test injecting, one spare.
-pub const MAX_PUBLISHERS: usize = 4;
-/// Subscribers (and listeners) per topic: feed, planner, sim, launcher, soak monitor, a
-/// restarted instance, two spare.
-pub const MAX_SUBSCRIBERS: usize = 8;
-/// Nodes per service.
-pub const MAX_NODES: usize = 16;
-/// Event id notified after every sample.
-pub const EVENT_NEW_SAMPLE: usize = 1;
-/// Event id iceoryx2 notifies when a dead publisher's node is cleaned up.
-pub const EVENT_PUBLISHER_DEAD: usize = 2;
+// The service settings are part of the wire contract (a C or Python peer needs them too), so
+// they live with the service names in `ipc_types::service`.
+pub use ipc_types::service::{
+    ENABLE_SAFE_OVERFLOW, EVENT_NEW_SAMPLE, EVENT_PUBLISHER_DEAD, HISTORY_SIZE, MAX_NODES,
+    MAX_PUBLISHERS, MAX_SUBSCRIBERS, SUBSCRIBER_BUFFER,
+};
 
 /// Attempts to create a port when the service is full of (probably dead) ports.
 const PORT_ATTEMPTS: usize = 4;

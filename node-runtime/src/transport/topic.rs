@@ -14,8 +14,8 @@ use iceoryx2::service::builder::publish_subscribe::{
 use iceoryx2::service::port_factory::{event, publish_subscribe};
 
 use super::{
-    EVENT_NEW_SAMPLE, EVENT_PUBLISHER_DEAD, HISTORY_SIZE, MAX_NODES, MAX_PUBLISHERS,
-    MAX_SUBSCRIBERS, SUBSCRIBER_BUFFER, Svc, TopicOpenError, retry_when_full,
+    ENABLE_SAFE_OVERFLOW, EVENT_NEW_SAMPLE, EVENT_PUBLISHER_DEAD, HISTORY_SIZE, MAX_NODES,
+    MAX_PUBLISHERS, MAX_SUBSCRIBERS, SUBSCRIBER_BUFFER, Svc, TopicOpenError, retry_when_full,
 };
 use ipc_types::Header;
 use ipc_types::Message;
@@ -81,7 +81,7 @@ impl<T: Message> Services<T> {
                 .publish_subscribe::<T>()
                 .history_size(HISTORY_SIZE)
                 .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
-                .enable_safe_overflow(true)
+                .enable_safe_overflow(ENABLE_SAFE_OVERFLOW)
                 .max_publishers(MAX_PUBLISHERS)
                 .max_subscribers(MAX_SUBSCRIBERS)
                 .max_nodes(MAX_NODES)
