@@ -8,6 +8,8 @@ mod bad_messages;
 mod faults;
 mod hop;
 mod launch;
+mod python;
+mod python_statuses;
 mod soak;
 mod trip;
 mod walled;
