@@ -5,6 +5,7 @@ mod support;
 
 mod bad_input;
 mod bad_messages;
+mod deploy;
 mod faults;
 mod hop;
 mod launch;
