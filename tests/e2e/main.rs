@@ -5,9 +5,12 @@ mod support;
 
 mod bad_input;
 mod bad_messages;
+mod deploy;
 mod faults;
 mod hop;
 mod launch;
+mod python;
+mod python_statuses;
 mod soak;
 mod trip;
 mod walled;
