@@ -317,5 +317,7 @@ pub fn plot_mean_std(
 // plotters draws SVG text at 1/1.24 of these sizes.
 
 mod canvas;
+mod run;
+pub use run::{RunFigure, plot_run, status_colour};
 #[cfg(test)]
 mod tests;

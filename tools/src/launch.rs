@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::observer::{Ended, ObserverConfig, Record, ms, observe};
 use crate::proc::describe;
+use crate::record::{RecordConfig, RecordStats, Recorder};
 use crate::system::{System, SystemConfig};
 
 /// The scenario `launch` runs without arguments.
@@ -57,6 +58,9 @@ pub struct Summary {
     pub snapshots: usize,
     /// Exit of each daemon.
     pub exits: Vec<(String, String)>,
+    /// What `--record` (or `--svg`) recorded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recording: Option<RecordStats>,
 }
 
 /// Planning-time and latency histograms (µs) over `paths`.
@@ -101,12 +105,30 @@ pub fn summarise(
         stops: record.stop_events,
         snapshots: record.snapshots.len(),
         exits,
+        recording: None,
     }
 }
 
 /// Runs the system until the goal is reached, `timeout` passes, a daemon dies or a signal
-/// arrives. Returns the summary (reached decides the exit code).
-pub fn run(cfg: &SystemConfig, timeout: Duration, live: bool) -> Result<Summary> {
+/// arrives, recording every topic into the MCAP file `record` if given (the recorder
+/// subscribes before the daemons start). Returns the summary (reached decides the exit code).
+pub fn run(
+    cfg: &SystemConfig,
+    timeout: Duration,
+    live: bool,
+    record: Option<&Path>,
+) -> Result<Summary> {
+    let recorder = match record {
+        Some(out) => Some(Recorder::start(RecordConfig {
+            namespace: cfg.namespace.clone(),
+            prefix: cfg.prefix.clone(),
+            out: out.to_path_buf(),
+            duration: None,
+            source: "launch".into(),
+            scenario: Some(cfg.scenario.display().to_string()),
+        })?),
+        None => None,
+    };
     let mut system = System::start(cfg)?;
     let started = Instant::now();
     let tty = live && std::io::stderr().is_terminal();
@@ -145,12 +167,15 @@ pub fn run(cfg: &SystemConfig, timeout: Duration, live: bool) -> Result<Summary>
         Ended::Terminated => reason = "terminated (SIGTERM)".into(),
         Ended::Done => {}
     }
+    let recording = recorder.map(Recorder::stop).transpose()?;
     let exits = system
         .stop(Duration::from_secs(5))
         .into_iter()
         .map(|(n, s)| (n, describe(s)))
         .collect();
-    Ok(summarise(&record, reason, &cfg.namespace, exits))
+    let mut summary = summarise(&record, reason, &cfg.namespace, exits);
+    summary.recording = recording;
+    Ok(summary)
 }
 
 fn status_line(rec: &Record, elapsed: Duration, tty: bool) {
@@ -199,4 +224,7 @@ pub fn print_human(s: &Summary) {
     println!("  stops             {}", s.stops);
     let exits: Vec<String> = s.exits.iter().map(|(n, e)| format!("{n} {e}")).collect();
     println!("  daemons           {}", exits.join(", "));
+    if let Some(r) = &s.recording {
+        println!("  recorded          {}", r.line());
+    }
 }

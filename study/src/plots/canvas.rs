@@ -23,6 +23,7 @@ pub(super) enum Mark {
     Fill(RGBColor),
     Start,
     Goal,
+    Cross(RGBColor),
 }
 
 /// Renders `draw` on a white canvas of `size` pixels, then writes the SVG to `out`.
@@ -200,6 +201,7 @@ pub(super) fn draw_legend(area: &Area, entries: &[(String, Mark)]) -> DrawResult
             Mark::Fill(c) => area.draw(&Rectangle::new([(12, y - 7), (30, y + 7)], c.filled()))?,
             Mark::Start => area.draw(&TriangleMarker::new((21, y), 8, BLACK.filled()))?,
             Mark::Goal => area.draw(&Circle::new((21, y), 6, BLACK.filled()))?,
+            Mark::Cross(c) => area.draw(&Cross::new((21, y), 6, c.stroke_width(3)))?,
         }
         area.draw(&Text::new(
             label.clone(),

@@ -3,7 +3,10 @@
 //!
 //! ```text
 //! cargo run --release --bin launch -- [--scenario FILE] [--budget-ms MS] [--seed K] [--timeout-s S] [--json]
+//!     [--record FILE.mcap] [--svg FILE.svg]
 //! ```
+//! `--record` records every topic into an MCAP file (`tools::record`); `--svg` draws the run
+//! (`tools::look`), from that recording or from a temporary one.
 //! Exit 0 when the goal was reached, 1 otherwise (timeout, a crashed daemon, a start-up
 //! failure), 2 for bad flags.
 
@@ -14,7 +17,7 @@ use std::time::Duration;
 use clap::Parser;
 use ipc_types::scenario::Scenario;
 use tools::launch::{default_scenario, print_human, run};
-use tools::proc::refresh_daemons;
+use tools::proc::{refresh_daemons, unique_name};
 use tools::system::SystemConfig;
 
 /// Launch the three daemons locally and drive the robot to its goal.
@@ -45,6 +48,19 @@ struct Args {
     /// Print the summary as one JSON object.
     #[arg(long)]
     json: bool,
+    /// Record every topic of the run into this MCAP file.
+    #[arg(long)]
+    record: Option<PathBuf>,
+    /// Draw the run (trajectory, obstacles, paths, timeline) into this SVG file.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+/// Draws the recording `file` into `svg`.
+fn draw(file: &std::path::Path, svg: &std::path::Path, scenario: &str) -> anyhow::Result<String> {
+    let rec = tools::record::file::open(file)?;
+    let title = format!("{scenario} (launch, namespace {})", rec.meta.namespace);
+    tools::look::draw(&rec, svg, &title)
 }
 
 fn positive(s: &str) -> Result<f64, String> {
@@ -77,12 +93,37 @@ fn main() -> ExitCode {
     cfg.seed = args.seed;
     cfg.budget_ms = args.budget_ms;
     cfg.echo = args.verbose;
-    match run(&cfg, Duration::from_secs_f64(args.timeout_s), !args.json) {
+    // --svg without --record draws from a temporary recording, removed afterwards.
+    let temporary = (args.svg.is_some() && args.record.is_none())
+        .then(|| std::env::temp_dir().join(format!("{}.mcap", unique_name("launch_svg"))));
+    let recording = args.record.clone().or(temporary.clone());
+    let result = run(
+        &cfg,
+        Duration::from_secs_f64(args.timeout_s),
+        !args.json,
+        recording.as_deref(),
+    );
+    let drawn = match (&result, &args.svg, &recording) {
+        (Ok(_), Some(svg), Some(file)) => Some(draw(file, svg, &scenario.name)),
+        _ => None,
+    };
+    if let Some(t) = &temporary {
+        let _ = std::fs::remove_file(t);
+    }
+    match result {
         Ok(summary) => {
             if args.json {
                 println!("{}", serde_json::to_string(&summary).unwrap_or_default());
             } else {
                 print_human(&summary);
+            }
+            match drawn {
+                Some(Ok(line)) => eprintln!("launch: {line}"),
+                Some(Err(e)) => {
+                    eprintln!("launch: error: {}", node_runtime::cli::one_line(e.as_ref()));
+                    return ExitCode::from(1);
+                }
+                None => {}
             }
             if summary.reached {
                 ExitCode::SUCCESS
