@@ -154,15 +154,45 @@ pub fn flag_error(program: &str, e: &clap::Error) -> ExitCode {
         let _ = e.print();
         return ExitCode::SUCCESS;
     }
-    let text = e.to_string();
-    let first = text.lines().next().unwrap_or("bad arguments");
-    eprintln!("{program}: error: {}", first.trim_start_matches("error: "));
+    eprintln!("{program}: error: {}", flag_error_line(e));
     ExitCode::from(2)
+}
+
+/// The one line of a clap error: its first line, and when that ends with `:` (e.g. "the
+/// following required arguments were not provided:") the indented lines it introduces.
+fn flag_error_line(e: &clap::Error) -> String {
+    let text = e.to_string();
+    let mut lines = text.lines();
+    let mut line = lines
+        .next()
+        .unwrap_or("bad arguments")
+        .trim_start_matches("error: ")
+        .to_string();
+    if line.ends_with(':') {
+        for more in lines.take_while(|l| l.starts_with("  ")) {
+            line.push(' ');
+            line.push_str(more.trim());
+        }
+    }
+    line
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_missing_argument_is_named_on_the_one_line() {
+        #[derive(Debug, clap::Parser)]
+        struct Args {
+            #[arg(long)]
+            out: String,
+        }
+        let e = <Args as clap::Parser>::try_parse_from(["x"]).unwrap_err();
+        let line = flag_error_line(&e);
+        assert!(line.contains("--out"), "{line}");
+        assert!(!line.contains('\n'), "{line}");
+    }
 
     #[test]
     fn parse_point_accepts_negative_and_spaces() {

@@ -5,9 +5,12 @@ mod support;
 
 mod bad_input;
 mod bad_messages;
+mod bad_recordings;
 mod faults;
 mod hop;
 mod launch;
+mod record;
+mod replay;
 mod soak;
 mod trip;
 mod walled;

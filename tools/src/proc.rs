@@ -26,7 +26,7 @@ pub fn profile_dir() -> PathBuf {
 }
 
 /// Every binary of the workspace a tool or a test may start, and its package.
-pub const BINARIES: [(&str, &str); 8] = [
+pub const BINARIES: [(&str, &str); 10] = [
     DAEMONS[0],
     DAEMONS[1],
     DAEMONS[2],
@@ -34,6 +34,8 @@ pub const BINARIES: [(&str, &str); 8] = [
     ("launch", "tools"),
     ("soak", "tools"),
     ("hop", "tools"),
+    ("record", "tools"),
+    ("replay", "tools"),
     ("montecarlo", "study"),
 ];
 

@@ -97,11 +97,9 @@ pub fn record(cfg: &RecordConfig, stop: &AtomicBool, ready: impl FnOnce()) -> Re
     let mut stats = [TopicStats::default(); 4];
     let mut last_cleanup = Instant::now();
     let mut ended = String::from("stopped");
-    let mut interrupted = false;
     let result = loop {
         let result = waitset
             .wait_and_process(|id| {
-                interrupted = false;
                 let mut push = |msg: Msg| {
                     stats[msg.kind() as usize].on(msg.header());
                     let _ = tx.send((now_ns(), msg));
@@ -133,17 +131,14 @@ pub fn record(cfg: &RecordConfig, stop: &AtomicBool, ready: impl FnOnce()) -> Re
             })
             .context("wait for messages")?;
         match result {
-            WaitSetRunResult::Interrupt => interrupted = true, // SIGSTOP/SIGCONT: go on
+            // EINTR (a SIGSTOP/SIGCONT, or the signal a termination request follows): go on.
+            WaitSetRunResult::Interrupt => {}
             other => break other,
         }
     };
     if let WaitSetRunResult::TerminationRequest = result {
-        ended = if interrupted {
-            "interrupted (SIGINT)"
-        } else {
-            "terminated (SIGTERM)"
-        }
-        .into();
+        // iceoryx2 reports SIGINT and SIGTERM alike.
+        ended = "SIGINT or SIGTERM".into();
     }
     drop(tx);
     let elapsed_s = started.elapsed().as_secs_f64();

@@ -25,6 +25,7 @@ use ipc_types::now_ns;
 
 use crate::observer::{Ended, ObserverConfig, Record, observe};
 use crate::proc::{DAEMONS, describe};
+use crate::record::{RecordConfig, Recorder};
 use crate::system::{System, SystemConfig};
 use figures::Figures;
 use procfs::{Usage, clock_ticks_per_s};
@@ -63,6 +64,8 @@ pub struct SoakConfig {
     pub own_prefix: bool,
     /// The roots of the iceoryx2 file census.
     pub shm_roots: Vec<PathBuf>,
+    /// Record every topic into this MCAP file (a recorder thread in this process).
+    pub record: Option<PathBuf>,
 }
 
 impl SoakConfig {
@@ -80,6 +83,7 @@ impl SoakConfig {
             trip_timeout: Duration::from_secs(120),
             own_prefix: false,
             shm_roots: shm::default_roots(),
+            record: None,
         }
     }
 
@@ -176,6 +180,17 @@ impl Soak {
 /// during the soak is a [`Report`] with a failure).
 pub fn run(cfg: &SoakConfig) -> Result<Report> {
     let loadavg_start = loadavg_1m();
+    let recorder = match &cfg.record {
+        Some(out) => Some(Recorder::start(RecordConfig {
+            namespace: cfg.system.namespace.clone(),
+            prefix: cfg.system.prefix.clone(),
+            out: out.clone(),
+            duration: None,
+            source: "soak".into(),
+            scenario: Some(cfg.system.scenario.display().to_string()),
+        })?),
+        None => None,
+    };
     let mut system = System::start(&cfg.system).context("start the daemons")?;
     let origin_ns = now_ns();
     let bin_ns = (cfg.duration.as_nanos() as u64 / 600).max(1_000_000_000);
@@ -248,6 +263,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
     })
     .context("observe the daemons")?;
     let elapsed_s = soak.started.elapsed().as_secs_f64();
+    let recording = recorder.map(Recorder::stop);
     soak.take_messages(&mut record, u64::MAX);
     let ended = match (&soak.crash, ended) {
         (Some((_, why)), _) => why.clone(),
@@ -372,8 +388,14 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
             mean_ms: f.series.mean_ms(),
         },
         failures: Vec::new(),
+        recording: None,
     };
     report.failures = verdict(&report, &cfg.thresholds);
+    match recording {
+        Some(Ok(stats)) => report.recording = Some(stats),
+        Some(Err(e)) => report.failures.push(format!("recording failed: {e:#}")),
+        None => {}
+    }
     Ok(report)
 }
 

@@ -75,6 +75,9 @@ fn main() -> ExitCode {
             any_namespace: args.any_namespace,
             compare_tail: args.compare.then(|| Duration::from_secs_f64(args.tail_s)),
         };
+        // Every check before the first line of output: a bad recording prints one line.
+        tools::replay::check_namespace(&rec, &cfg)?;
+        tools::replay::schedule(&rec)?;
         let counts = rec.counts();
         eprintln!(
             "replay: {} holds namespace `{}` ({} snapshots, {} goals, {} paths, {} robot states); publishing into `{}`",

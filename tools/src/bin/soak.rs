@@ -4,8 +4,10 @@
 //! ```text
 //! cargo run --release --bin soak -- --scenario FILE --duration-s S [--budget-ms MS]
 //!     [--period-ms P] [--obstacles K] [--max-step M] [--out DIR] [--max-p99-ms X]
-//!     [--max-overruns N] [--pin-planner CPU]
+//!     [--max-overruns N] [--pin-planner CPU] [--record FILE.mcap]
 //! ```
+//! `--record` records every topic into an MCAP file (a recorder thread in this process, one
+//! more subscriber; its CPU counts in the monitor's figure).
 //! Exit 0 when every daemon survived and every threshold held, 1 when a daemon crashed, a
 //! threshold broke (each named) or the system did not start, 2 for bad flags.
 
@@ -84,6 +86,9 @@ struct Args {
     /// Echo the daemons' logs.
     #[arg(long)]
     verbose: bool,
+    /// Record every topic of the soak into this MCAP file.
+    #[arg(long)]
+    record: Option<PathBuf>,
 }
 
 fn positive(s: &str) -> Result<f64, String> {
@@ -196,6 +201,7 @@ fn main() -> ExitCode {
     cfg.obstacles = total;
     cfg.max_step = args.max_step;
     cfg.own_prefix = own_prefix;
+    cfg.record = args.record.clone();
     cfg.live_every = (args.live_s > 0.0).then(|| Duration::from_secs_f64(args.live_s));
     cfg.thresholds = Thresholds {
         max_p99_ms: args.max_p99_ms,
@@ -212,6 +218,9 @@ fn main() -> ExitCode {
         }
     };
     print!("{}", table(&report));
+    if let Some(r) = &report.recording {
+        println!("recorded {}", r.line());
+    }
     let mut failed = !report.failures.is_empty();
     if let Some(dir) = &args.out {
         match write_outputs(&report, dir) {

@@ -235,6 +235,9 @@ pub struct Report {
     pub latency_series: LatencySeries,
     /// Thresholds broken and crashes (empty: the soak passed).
     pub failures: Vec<String>,
+    /// What `--record` recorded (messages and gaps per topic, file size).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recording: Option<crate::record::RecordStats>,
 }
 
 /// One IPC hop per topic.

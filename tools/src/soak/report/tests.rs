@@ -104,6 +104,7 @@ fn report(latency_ms: &[u64], overruns: u64, growth: i64, shm_growth: i64) -> Re
             mean_ms: vec![(0.5, 50.5)],
         },
         failures: vec![],
+        recording: None,
     }
 }
 
