@@ -98,8 +98,10 @@ fn every_message_reads_back_byte_for_byte_with_its_receive_time_and_metadata() {
 
 #[test]
 fn a_nan_and_an_odd_bit_pattern_survive_the_byte_view() {
-    let mut path = PlannedPath::default();
-    path.cost = f64::from_bits(0x7ff8_dead_beef_0001); // a NaN with a payload
+    let path = PlannedPath {
+        cost: f64::from_bits(0x7ff8_dead_beef_0001), // a NaN with a payload
+        ..PlannedPath::default()
+    };
     let msg = Msg::Path(path);
     let back = Msg::from_bytes(Kind::Path, msg.bytes()).expect("right size");
     assert_eq!(back.bytes(), msg.bytes());

@@ -84,6 +84,8 @@ fn iox_type_name<T: ZeroCopySend>() -> &'static str {
 }
 
 /// One message of any of the four topics.
+// By value on purpose: at most 2.6 kB, copied once per message, no allocation per message.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy)]
 pub enum Msg {
     /// An obstacle snapshot.
