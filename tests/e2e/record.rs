@@ -41,6 +41,8 @@ pub fn stop_record(mut p: Proc) -> serde_json::Value {
         .wait_timeout(Duration::from_secs(10))
         .expect("record exits on SIGTERM");
     assert!(status.success(), "record: {status:?} {:?}", p.output());
+    // The exit can be seen before the reader thread has taken the last line.
+    p.wait_for_line("{", Duration::from_secs(5));
     let out = p.output();
     let line = out
         .iter()

@@ -46,6 +46,8 @@ fn a_recorded_launch_replayed_into_a_fresh_planner_and_simulator_reaches_the_goa
     let status = launch
         .wait_timeout(Duration::from_secs(150))
         .expect("launch finished within 150 s");
+    // The exit can be seen before the reader thread has taken the last line.
+    launch.wait_for_line("{", Duration::from_secs(5));
     let out = launch.output();
     let line = out
         .iter()
@@ -110,6 +112,7 @@ fn a_recorded_launch_replayed_into_a_fresh_planner_and_simulator_reaches_the_goa
     let status = replay
         .wait_timeout(Duration::from_secs(40))
         .expect("replay ends after its hold");
+    replay.wait_for_line("{", Duration::from_secs(5));
     let out = replay.output();
     assert!(status.success(), "replay {status:?}: {out:?}");
     let line = out

@@ -226,3 +226,6 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
     let i = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1;
     sorted[i]
 }
+
+#[cfg(test)]
+mod tests;
