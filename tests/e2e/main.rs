@@ -5,12 +5,15 @@ mod support;
 
 mod bad_input;
 mod bad_messages;
+mod bad_recordings;
 mod deploy;
 mod faults;
 mod hop;
 mod launch;
 mod python;
 mod python_statuses;
+mod record;
+mod replay;
 mod soak;
 mod trip;
 mod walled;
