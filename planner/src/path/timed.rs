@@ -23,8 +23,6 @@ use super::geometry::wrap_angle;
 
 /// Bearing error above which the follower turns in place before driving (rad): 60°.
 pub const TURN_IN_PLACE: f64 = std::f64::consts::FRAC_PI_3;
-/// Most samples a horizon may hold (the rest are beyond it).
-const MAX_NEAR_SAMPLES: usize = 64;
 
 /// How obstacles move and when the robot starts: the time-aware cost's parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -122,8 +120,8 @@ impl PathProblem {
     }
 
     /// Sum over the near obstacles and the samples within the horizon of the extra
-    /// violation the predicted regions add, computed on the fly from the basis (no
-    /// allocation); 0 without a motion.
+    /// violation the predicted regions add, computed on the fly from the basis, sample by
+    /// sample (no allocation); 0 without a motion.
     pub(super) fn near_extra(&self, z: &[f64]) -> f64 {
         let Some(motion) = self.params.motion else {
             return 0.0;
@@ -133,10 +131,7 @@ impl PathProblem {
         }
         let n = self.params.handles;
         let p = &self.params;
-        let mut pts = [Point2::new(0.0, 0.0); MAX_NEAR_SAMPLES];
-        let mut count = 0;
-        let mut t = 0.0;
-        for row in self.basis.chunks_exact(n + 2).take(MAX_NEAR_SAMPLES) {
+        let sample = |row: &[f64]| {
             let (mut x, mut y) = (0.0, 0.0);
             for (k, w) in row.iter().enumerate() {
                 let (kx, ky) = match k {
@@ -147,22 +142,46 @@ impl PathProblem {
                 x += w * kx;
                 y += w * ky;
             }
-            let q = Point2::new(x, y);
-            if count == 1 {
-                t = turn_time(pts[0], q, motion.heading, p.w_max);
-            }
-            if count >= 1 {
-                t += pts[count - 1].dist(q) / p.v_max;
-            }
-            pts[count] = q;
-            count += 1;
+            Point2::new(x, y)
+        };
+        // The same walk as `extra_over`: sample 0 at the turn's end, then along the polyline.
+        let mut rows = self.basis.chunks_exact(n + 2);
+        let (Some(r0), Some(r1)) = (rows.next(), rows.next()) else {
+            return 0.0;
+        };
+        let (mut prev, mut q) = (sample(r0), sample(r1));
+        let mut t = turn_time(prev, q, motion.heading, p.w_max);
+        if t > motion.horizon_s {
+            return 0.0;
+        }
+        let mut extra = self.extra_at(prev, t, &motion);
+        loop {
+            t += prev.dist(q) / p.v_max;
             if t > motion.horizon_s {
                 break;
             }
+            extra += self.extra_at(q, t, &motion);
+            prev = q;
+            match rows.next() {
+                Some(row) => q = sample(row),
+                None => break,
+            }
         }
-        self.extra_over(&pts[..count], &motion, |d, r0, r| {
-            (1.0 - d / r).max(0.0) - (1.0 - d / r0).max(0.0)
-        })
+        extra
+    }
+
+    /// The extra violation of one sample at `q`, reached at `t`.
+    fn extra_at(&self, q: Point2, t: f64, motion: &Motion) -> f64 {
+        let grow = motion.growth(t);
+        let mut extra = 0.0;
+        for o in &self.near {
+            let d = (q.x - o.x).hypot(q.y - o.y);
+            let r = o.r + grow;
+            if d < r {
+                extra += (1.0 - d / r).max(0.0) - (1.0 - d / o.r).max(0.0);
+            }
+        }
+        extra
     }
 
     /// [`PathProblem::near_extra`] from the samples (the plain evaluation's way).
@@ -235,6 +254,58 @@ mod tests {
         assert!((t[0] - turn).abs() < 1e-12 && (t[4] - 4.0 - turn).abs() < 1e-12);
         // Within 60° no turn in place.
         assert_eq!(arrival_times(&line, 0.9, 0.5, 3.0)[0], 0.0);
+    }
+
+    use crate::optim::Objective;
+    use crate::path::PathParams;
+    use rand::{Rng, SeedableRng};
+
+    const MOTION: Motion = Motion {
+        speed_bound: 0.5,
+        horizon_s: 0.6,
+        latency_s: 0.05,
+        cap: 0.5,
+        heading: 0.0,
+    };
+
+    fn problem(motion: Option<Motion>, start: Point2) -> PathProblem {
+        let params = PathParams {
+            clearance: 0.3,
+            motion,
+            ..PathParams::default()
+        };
+        let obstacles = [Disc::new(1.0, 0.0, 1.2), Disc::new(-2.0, 2.0, 1.5)];
+        PathProblem::new(start, Point2::new(3.0, 1.5), &obstacles, [-10.0, 10.0], params).unwrap()
+    }
+
+    #[test]
+    fn the_kernel_and_the_plain_evaluation_agree_in_a_moving_world() {
+        let sut = problem(Some(MOTION), Point2::new(-0.85, 0.0));
+        assert!(!sut.near.is_empty());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..200 {
+            let z: Vec<f64> = (0..6).map(|_| rng.random_range(-4.0..4.0)).collect();
+            let (fast, plain) = (sut.cost(&z), sut.evaluate(&z).cost);
+            assert!((fast - plain).abs() <= 1e-9 * plain.max(1.0), "{fast} vs {plain}");
+        }
+    }
+
+    #[test]
+    fn heading_towards_a_moving_obstacle_costs_more_than_in_a_still_world() {
+        let start = Point2::new(-0.85, 0.0);
+        let (timed, still) = (problem(Some(MOTION), start), problem(None, start));
+        // Straight at the obstacle's edge, 0.35 m ahead: within the horizon its region grows.
+        let at_it = vec![-0.5, -0.3, -0.1, 0.4, 0.8, 1.2];
+        let t = timed.evaluate(&at_it);
+        let s = still.evaluate(&at_it);
+        assert!(t.violation > s.violation && t.cost > s.cost, "{t:?} {s:?}");
+        assert_eq!(t.min_clearance, s.min_clearance, "clearance is the snapshot's");
+        // Far from every obstacle the two worlds cost the same, bit for bit.
+        let far = Point2::new(-8.0, -8.0);
+        let (timed, still) = (problem(Some(MOTION), far), problem(None, far));
+        let z = timed.straight_line();
+        assert!(timed.near.is_empty());
+        assert_eq!(timed.cost(&z).to_bits(), still.cost(&z).to_bits());
     }
 
     #[test]
