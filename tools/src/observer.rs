@@ -13,10 +13,12 @@ use hdrhistogram::Histogram;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
 use ipc_types::{
-    Goal, Message, ObstacleSnapshot, PlannedPath, Point2, ROBOT_REACHED, ROBOT_STOPPED_NO_PATH,
-    ROBOT_STOPPED_STALE, ROBOT_STOPPED_UNSAFE, RobotState, now_ns,
+    Goal, Message, MovingDisc, ObstacleSnapshot, PlannedPath, Point2, ROBOT_COLLIDING,
+    ROBOT_REACHED, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE, ROBOT_STOPPED_UNSAFE, RobotState,
+    now_ns,
 };
 use node_runtime::transport::{Inbox, Topic, iceoryx_config, open_node};
+use robot_sim::Contact;
 
 /// All `ROBOT_STOPPED_*` bits.
 pub const STOPPED_BITS: u32 = ROBOT_STOPPED_STALE | ROBOT_STOPPED_UNSAFE | ROBOT_STOPPED_NO_PATH;
@@ -106,6 +108,17 @@ pub struct Record {
     pub hop_state: Histogram<u64>,
     /// Messages that failed validation, per topic name.
     pub rejected: u64,
+    /// Every ground-truth contact the simulator reported (a state whose collision count
+    /// rose), explained against the newest snapshot and path the observer had then: the
+    /// obstacle touched, both speeds, the depth, what the robot was doing, the path status.
+    /// `t_s` counts from the first robot state.
+    pub contacts: Vec<Contact>,
+    /// The newest valid snapshot (explains contacts).
+    pub last_snapshot: Option<ObstacleSnapshot>,
+    /// The status of the newest valid path (explains contacts).
+    pub last_path_status: Option<u32>,
+    /// Robot disc radius the contact depths are computed with (m; robot-sim's default).
+    pub robot_radius_m: f64,
     /// When observation started.
     pub start_ns: u64,
 }
@@ -128,6 +141,10 @@ impl Record {
             hop_path: hist(),
             hop_state: hist(),
             rejected: 0,
+            contacts: Vec::new(),
+            last_snapshot: None,
+            last_path_status: None,
+            robot_radius_m: robot_sim::SimParams::default().robot_radius,
             start_ns: now_ns(),
         }
     }
@@ -171,6 +188,7 @@ impl Record {
                 .hop_obstacles
                 .record(now.saturating_sub(m.header.stamp_ns).max(1));
         }
+        self.last_snapshot = Some(*m);
         self.snapshots.push(SnapshotSeen {
             seq: m.header.seq,
             stamp_ns: m.header.stamp_ns,
@@ -188,6 +206,7 @@ impl Record {
                 .hop_path
                 .record(now.saturating_sub(m.header.stamp_ns).max(1));
         }
+        self.last_path_status = Some(m.status);
         self.paths.push(PathSeen {
             msg: *m,
             recv_ns: now,
@@ -232,10 +251,42 @@ impl Record {
                 }
             }
         }
+        let restarted = was.is_some_and(|prev| m.header.seq < prev.header.seq);
+        let prev_collisions = was.filter(|_| !restarted).map_or(0, |p| p.collisions);
+        if m.collisions > prev_collisions || (m.has(ROBOT_COLLIDING) && was.is_none()) {
+            self.on_contact(m);
+        }
         if m.has(ROBOT_REACHED) && self.reached_stamp_ns.is_none() {
             self.reached_stamp_ns = Some(m.header.stamp_ns);
         }
         self.last_state = Some(*m);
+    }
+}
+
+impl Record {
+    fn on_contact(&mut self, m: &RobotState) {
+        let first = self
+            .first_state
+            .map_or(m.header.stamp_ns, |s| s.header.stamp_ns);
+        let t_s = m.header.stamp_ns.saturating_sub(first) as f64 * 1e-9;
+        let obstacles: Vec<MovingDisc> = self
+            .last_snapshot
+            .as_ref()
+            .map(|s| s.moving().collect())
+            .unwrap_or_default();
+        // The state that counted the contact has its COLLIDING bit set; explain it as such
+        // even if the simulator already left the contact within the same state period.
+        let mut state = *m;
+        state.status |= ROBOT_COLLIDING;
+        if let Some(c) = Contact::explain(
+            t_s,
+            &state,
+            &obstacles,
+            self.robot_radius_m,
+            self.last_path_status,
+        ) {
+            self.contacts.push(c);
+        }
     }
 }
 

@@ -29,7 +29,10 @@ use crate::record::{RecordConfig, Recorder};
 use crate::system::{System, SystemConfig};
 use figures::Figures;
 use procfs::{Usage, clock_ticks_per_s};
-use report::{Counts, DaemonReport, Dist, Hops, LatencySeries, RunInfo, ShmReport};
+use report::{
+    ContactReport, Counts, DaemonReport, Dist, Hops, LatencySeries, RunInfo, ShmReport,
+    by_status_names,
+};
 pub use report::{Report, Thresholds};
 use shm::Census;
 use trips::{Action, Trips};
@@ -328,6 +331,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
     let mut report = Report {
         run: info,
         latency_ms: Dist::of(&f.latency_us, "ms", 1e-3),
+        early_latency_ms: Dist::of(&f.early_latency_us, "ms", 1e-3),
         planning_ms: Dist::of(&f.planning_us, "ms", 1e-3),
         overrun_ms: Dist::of(&f.overrun_us, "ms", 1e-3),
         hop_us: Hops {
@@ -351,12 +355,21 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
             stale_max_behind: f.stale_max_behind,
             overruns: f.overruns,
             paths_not_ok: f.paths_not_ok,
+            paths_not_ok_pct: if f.paths == 0 {
+                0.0
+            } else {
+                100.0 * f.paths_not_ok as f64 / f.paths as f64
+            },
+            paths_by_status: by_status_names(&f.by_status),
+            early_paths: f.early_paths,
+            early_by_status: by_status_names(&f.early_by_status),
             rejected: record.rejected,
             stop_events: record.stop_events,
             stops_stale: record.stops_by_cause[0],
             stops_unsafe: record.stops_by_cause[1],
             stops_no_path: record.stops_by_cause[2],
             collisions: last.map_or(0, |s| s.collisions),
+            contacts: record.contacts.iter().map(ContactReport::from).collect(),
             min_clearance_m: last.map_or(f64::NAN, |s| s.min_clearance_m),
             states: record.states,
             trips: soak.trips.stats().clone(),

@@ -64,6 +64,15 @@ struct Args {
     /// Fail when the run's iceoryx2 files grow by more than this many.
     #[arg(long)]
     max_shm_growth: Option<i64>,
+    /// Fail when the robot touched obstacles more often than this (ground truth).
+    #[arg(long)]
+    max_contacts: Option<u32>,
+    /// Fail when more final paths than this are not OK (UNSAFE, NO_PATH, STALE; %, 0..=100).
+    #[arg(long, value_parser = percent)]
+    max_not_ok_pct: Option<f64>,
+    /// Fail when the snapshot -> early path latency p99 exceeds this (ms).
+    #[arg(long, value_parser = positive)]
+    max_early_p99_ms: Option<f64>,
     /// Run the planner pinned to this CPU (sched_setaffinity before exec, like taskset -c).
     #[arg(long)]
     pin_planner: Option<usize>,
@@ -209,6 +218,9 @@ fn main() -> ExitCode {
         max_rss_growth_kb: args.max_rss_growth_kb,
         min_planned_pct: args.min_planned_pct,
         max_shm_growth: args.max_shm_growth,
+        max_contacts: args.max_contacts,
+        max_not_ok_pct: args.max_not_ok_pct,
+        max_early_p99_ms: args.max_early_p99_ms,
     };
     let report = match run(&cfg) {
         Ok(r) => r,

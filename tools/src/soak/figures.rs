@@ -17,7 +17,10 @@
 //!   *skipped* (the planner was idle and still did not plan it);
 //! - snapshots left unplanned when a new goal's first path appears came while the planner
 //!   idled at the reached goal: `idle_at_goal`, neither planned nor missed;
-//! - `p` is *stale* when a snapshot newer than `q` was published before `p`.
+//! - `p` is *stale* when a snapshot newer than `q` was published before `p`;
+//! - an *early* path (`PATH_PHASE_EARLY`: the planner's quick safe answer to a snapshot that
+//!   cut the current path, a final one follows) counts only in `early_latency_us`,
+//!   `early_paths` and `early_by_status`; everything else above is about final paths.
 //!
 //! Snapshots published before the planner's first path (start-up) are not counted; those
 //! still unplanned at the end are reported as `pending_at_end`, not as missed.
@@ -25,7 +28,7 @@
 use std::collections::VecDeque;
 
 use hdrhistogram::Histogram;
-use ipc_types::PATH_OK;
+use ipc_types::{PATH_PHASE_EARLY, path_is_followable};
 
 use crate::observer::{PathSeen, SnapshotSeen};
 
@@ -47,7 +50,17 @@ struct PathFacts {
     planning_ns: u64,
     budget_ns: u64,
     status: u32,
+    phase: u32,
     goal_seq: u64,
+}
+
+/// Paths per `PATH_*` status code (index = code; 0 OK … 5 EVADE).
+pub type ByStatus = [u64; 6];
+
+fn count_status(by: &mut ByStatus, status: u32) {
+    if let Some(n) = by.get_mut(status as usize) {
+        *n += 1;
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,8 +131,17 @@ impl Series {
 /// Counters and histograms of the replanning behaviour.
 #[derive(Debug)]
 pub struct Figures {
-    /// Snapshot published → first path planned on it published (µs).
+    /// Snapshot published → first final path planned on it published (µs).
     pub latency_us: Histogram<u64>,
+    /// Snapshot published → early path planned on it published (µs): how fast the planner
+    /// answered a snapshot that made the current path unsafe.
+    pub early_latency_us: Histogram<u64>,
+    /// Early paths published.
+    pub early_paths: u64,
+    /// Early paths per status.
+    pub early_by_status: ByStatus,
+    /// Final paths per status.
+    pub by_status: ByStatus,
     /// Planning time of every path (µs).
     pub planning_us: Histogram<u64>,
     /// By how much each overrunning path exceeded its budget (µs).
@@ -150,7 +172,8 @@ pub struct Figures {
     pub stale_max_behind: u64,
     /// Paths whose planning time exceeded their budget.
     pub overruns: u64,
-    /// Paths not flagged `PATH_OK` (unsafe or no path).
+    /// Final paths a robot must not follow (`UNSAFE`, `NO_PATH`, `STALE`); a `STANDOFF` or
+    /// `EVADE` path is a safe, deliberate answer and is counted in `by_status` only.
     pub paths_not_ok: u64,
     /// Budget the planner reported (ns, the last path's).
     pub budget_ns: u64,
@@ -166,6 +189,10 @@ impl Figures {
     pub fn new(origin_ns: u64, bin_ns: u64) -> Self {
         Self {
             latency_us: histogram_us(),
+            early_latency_us: histogram_us(),
+            early_paths: 0,
+            early_by_status: [0; 6],
+            by_status: [0; 6],
             planning_us: histogram_us(),
             overrun_us: histogram_us(),
             series: Series::new(origin_ns, bin_ns),
@@ -205,6 +232,7 @@ impl Figures {
                 planning_ns: p.msg.planning_ns,
                 budget_ns: p.msg.budget_ns,
                 status: p.msg.status,
+                phase: p.msg.phase,
                 goal_seq: p.msg.goal_seq,
             })
         }));
@@ -257,6 +285,13 @@ impl Figures {
     }
 
     fn on_path(&mut self, p: PathFacts) {
+        if p.phase == PATH_PHASE_EARLY {
+            self.early_paths += 1;
+            count_status(&mut self.early_by_status, p.status);
+            let us = (p.stamp_ns.saturating_sub(p.obstacles_stamp_ns) / 1000).max(1);
+            let _ = self.early_latency_us.record(us);
+            return;
+        }
         let q = p.obstacles_seq;
         if self.last_path.is_none() {
             // Start-up: snapshots before the first planned one do not count.
@@ -274,7 +309,8 @@ impl Figures {
                 .overrun_us
                 .record(((p.planning_ns - p.budget_ns) / 1000).max(1));
         }
-        if p.status != PATH_OK {
+        count_status(&mut self.by_status, p.status);
+        if !path_is_followable(p.status) {
             self.paths_not_ok += 1;
         }
         if let Some((newest, _)) = self.newest_snapshot

@@ -139,8 +139,16 @@ pub struct Counts {
     pub stale_max_behind: u64,
     /// Paths over budget.
     pub overruns: u64,
-    /// Paths not flagged OK.
+    /// Final paths a robot must not follow (UNSAFE, NO_PATH, STALE).
     pub paths_not_ok: u64,
+    /// `paths_not_ok` / `paths`, %.
+    pub paths_not_ok_pct: f64,
+    /// Final paths per status name (OK, UNSAFE, NO_PATH, STALE, STANDOFF, EVADE).
+    pub paths_by_status: Vec<(String, u64)>,
+    /// Early paths (a quick safe answer to a snapshot that cut the current path).
+    pub early_paths: u64,
+    /// Early paths per status name.
+    pub early_by_status: Vec<(String, u64)>,
     /// Messages the observer rejected as invalid.
     pub rejected: u64,
     /// Robot stop events (moving → stopped: stale, unsafe or no path).
@@ -153,12 +161,74 @@ pub struct Counts {
     pub stops_no_path: u64,
     /// Ground-truth collision episodes.
     pub collisions: u32,
+    /// Each contact explained (see [`ContactReport`]).
+    pub contacts: Vec<ContactReport>,
     /// Smallest ground-truth clearance (m).
     pub min_clearance_m: f64,
     /// Robot states received.
     pub states: u64,
     /// Trips.
     pub trips: TripStats,
+}
+
+/// One ground-truth contact as the soak saw it.
+#[derive(Debug, Clone, Serialize)]
+pub struct ContactReport {
+    /// Seconds from the first robot state.
+    pub t_s: f64,
+    /// Robot position (m).
+    pub x: f64,
+    /// Robot position (m).
+    pub y: f64,
+    /// Robot speed (m/s).
+    pub robot_speed_mps: f64,
+    /// Index of the obstacle touched in the newest snapshot.
+    pub obstacle: usize,
+    /// Its speed estimate (m/s).
+    pub obstacle_speed_mps: f64,
+    /// Overlap depth (m) against the newest snapshot.
+    pub depth_m: f64,
+    /// What the robot was doing (`following`, `waiting`, `stopped_stale`, …).
+    pub doing: String,
+    /// True when it was not moving on a path.
+    pub stopped: bool,
+    /// Status of the newest path then.
+    pub path_status: String,
+    /// The one-line explanation.
+    pub line: String,
+}
+
+impl From<&robot_sim::Contact> for ContactReport {
+    fn from(c: &robot_sim::Contact) -> Self {
+        ContactReport {
+            t_s: c.t_s,
+            x: c.at.x,
+            y: c.at.y,
+            robot_speed_mps: c.robot_speed,
+            obstacle: c.obstacle,
+            obstacle_speed_mps: c.obstacle_speed,
+            depth_m: c.depth,
+            doing: c.doing.name().to_owned(),
+            stopped: c.doing.stopped(),
+            path_status: c
+                .path_status
+                .and_then(ipc_types::path_status_name)
+                .unwrap_or("none")
+                .to_owned(),
+            line: c.describe(),
+        }
+    }
+}
+
+/// `(status name, count)` for every `PATH_*` code.
+pub fn by_status_names(by: &[u64; 6]) -> Vec<(String, u64)> {
+    by.iter()
+        .enumerate()
+        .map(|(i, &n)| {
+            let name = ipc_types::path_status_name(i as u32).unwrap_or("?");
+            (name.to_owned(), n)
+        })
+        .collect()
 }
 
 /// One daemon's resources and exit.
@@ -213,8 +283,11 @@ pub struct ShmReport {
 pub struct Report {
     /// How it was run.
     pub run: RunInfo,
-    /// Snapshot published → path published (ms).
+    /// Snapshot published → final path published (ms).
     pub latency_ms: Dist,
+    /// Snapshot published → early path published (ms), for the snapshots that cut the
+    /// current path and got an early answer.
+    pub early_latency_ms: Dist,
     /// Planning time per cycle (ms).
     pub planning_ms: Dist,
     /// Amount over budget of the overrunning cycles (ms).
@@ -275,6 +348,12 @@ pub struct Thresholds {
     pub min_planned_pct: Option<f64>,
     /// Growth of the prefix's iceoryx2 files at most.
     pub max_shm_growth: Option<i64>,
+    /// Ground-truth contacts at most.
+    pub max_contacts: Option<u32>,
+    /// Final paths not OK (UNSAFE, NO_PATH, STALE) at most (%).
+    pub max_not_ok_pct: Option<f64>,
+    /// Early-path latency p99 at most (ms).
+    pub max_early_p99_ms: Option<f64>,
 }
 
 impl Thresholds {
@@ -325,6 +404,30 @@ impl Thresholds {
                 r.shm.growth_files
             ));
         }
+        if let Some(max) = self.max_contacts
+            && r.counts.collisions > max
+        {
+            out.push(format!(
+                "counts.collisions = {} > --max-contacts {max}",
+                r.counts.collisions
+            ));
+        }
+        if let Some(max) = self.max_not_ok_pct
+            && r.counts.paths_not_ok_pct > max
+        {
+            out.push(format!(
+                "counts.paths_not_ok_pct = {:.2} % > --max-not-ok-pct {max}",
+                r.counts.paths_not_ok_pct
+            ));
+        }
+        if let Some(max) = self.max_early_p99_ms
+            && r.early_latency_ms.p99 > max
+        {
+            out.push(format!(
+                "early_latency_ms.p99 = {:.2} ms > --max-early-p99-ms {max}",
+                r.early_latency_ms.p99
+            ));
+        }
         out
     }
 }
@@ -356,6 +459,7 @@ pub fn table(r: &Report) -> String {
     );
     let rows = [
         ("latency snapshot->path", &r.latency_ms),
+        ("snapshot->early path", &r.early_latency_ms),
         ("planning time", &r.planning_ms),
         ("overrun (over budget)", &r.overrun_ms),
         ("IPC hop obstacles", &r.hop_us.obstacles),
@@ -392,6 +496,22 @@ pub fn table(r: &Report) -> String {
         c.overruns,
         c.paths_not_ok
     );
+    let names = |v: &[(String, u64)]| {
+        v.iter()
+            .filter(|(_, n)| *n > 0)
+            .map(|(k, n)| format!("{k} {n}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(
+        s,
+        "final paths {} ({}) | not OK {:.2} % | early paths {} ({})",
+        c.paths,
+        names(&c.paths_by_status),
+        c.paths_not_ok_pct,
+        c.early_paths,
+        names(&c.early_by_status),
+    );
     let _ = writeln!(
         s,
         "trips {} reached, {} timed out | stops {} (stale {}, unsafe {}, no path {}) | collisions {} | min clearance {:.3} m | rejected {}",
@@ -405,6 +525,9 @@ pub fn table(r: &Report) -> String {
         c.min_clearance_m,
         c.rejected
     );
+    for contact in &c.contacts {
+        let _ = writeln!(s, "contact: {}", contact.line);
+    }
     let _ = writeln!(
         s,
         "{:<15} {:>8} {:>9} {:>10} {:>10} {:>10} {:>10}  exit",

@@ -1,4 +1,6 @@
-use ipc_types::{Header, PATH_UNSAFE, PlannedPath};
+use ipc_types::{
+    Header, PATH_EVADE, PATH_OK, PATH_PHASE_EARLY, PATH_STANDOFF, PATH_UNSAFE, PlannedPath,
+};
 
 use super::*;
 
@@ -141,4 +143,39 @@ fn a_new_goal_path_is_no_latency_and_idle_snapshots_are_not_missed() {
     assert_eq!((f.planned, f.idle_at_goal, f.missed()), (3, 1, 0));
     assert_eq!(f.latency_us.len(), 2, "only the snapshot-triggered paths");
     assert_eq!(f.planned_pct(), 100.0);
+}
+
+#[test]
+fn early_paths_have_their_own_latency_and_do_not_count_as_the_snapshots_answer() {
+    let mut f = Figures::new(0, 1000 * MS);
+    let mut early = path(1, 0, 4, 3);
+    early.msg.phase = PATH_PHASE_EARLY;
+    early.msg.status = PATH_EVADE;
+    let final_path = path(1, 0, 51, 50);
+    f.ingest(&[snap(1, 0)], &[early, final_path]);
+    f.process_until(u64::MAX);
+    assert_eq!((f.early_paths, f.paths, f.extra_replans), (1, 1, 0));
+    assert_eq!(f.early_latency_us.max() / 1000, 4);
+    assert_eq!(f.latency_us.len(), 1);
+    assert_eq!(f.latency_us.max() / 1000, 51, "latency is the final path's");
+    assert_eq!(f.early_by_status[PATH_EVADE as usize], 1);
+    assert_eq!(f.by_status[PATH_OK as usize], 1);
+}
+
+#[test]
+fn standoff_and_evade_paths_are_counted_by_status_but_are_not_not_ok() {
+    let mut f = Figures::new(0, 1000 * MS);
+    let mut standoff = path(1, 0, 50, 50);
+    standoff.msg.status = PATH_STANDOFF;
+    let mut evade = path(2, 200, 250, 50);
+    evade.msg.status = PATH_EVADE;
+    let mut bad = path(3, 400, 450, 50);
+    bad.msg.status = PATH_UNSAFE;
+    f.ingest(
+        &[snap(1, 0), snap(2, 200), snap(3, 400)],
+        &[standoff, evade, bad],
+    );
+    f.process_until(u64::MAX);
+    assert_eq!(f.paths_not_ok, 1);
+    assert_eq!(f.by_status, [0, 1, 0, 0, 1, 1]);
 }

@@ -41,6 +41,7 @@ fn report(latency_ms: &[u64], overruns: u64, growth: i64, shm_growth: i64) -> Re
             loadavg_1m: (1.0, 1.0),
         },
         latency_ms: Dist::of(&h, "ms", 1e-3),
+        early_latency_ms: Dist::of(&h, "ms", 1e-3),
         planning_ms: Dist::of(&h, "ms", 1e-3),
         overrun_ms: Dist::of(&histogram_us(), "ms", 1e-3),
         hop_us: Hops {
@@ -64,12 +65,17 @@ fn report(latency_ms: &[u64], overruns: u64, growth: i64, shm_growth: i64) -> Re
             stale_max_behind: 0,
             overruns,
             paths_not_ok: 0,
+            paths_not_ok_pct: 0.0,
+            paths_by_status: by_status_names(&[300, 0, 0, 0, 6, 4]),
+            early_paths: 5,
+            early_by_status: by_status_names(&[3, 0, 0, 0, 0, 2]),
             rejected: 0,
             stop_events: 0,
             stops_stale: 0,
             stops_unsafe: 0,
             stops_no_path: 0,
             collisions: 0,
+            contacts: vec![],
             min_clearance_m: 0.4,
             states: 3000,
             trips: TripStats::default(),
@@ -132,6 +138,7 @@ fn thresholds_name_the_broken_figure() {
         max_rss_growth_kb: Some(1024),
         min_planned_pct: Some(90.0),
         max_shm_growth: Some(0),
+        ..Thresholds::default()
     };
     assert!(th.check(&report(&[50, 51], 2, 10, 0)).is_empty());
     let broken = th.check(&report(&[50, 60], 3, 2048, 1));
@@ -150,6 +157,48 @@ fn thresholds_name_the_broken_figure() {
 }
 
 #[test]
+fn contact_and_safety_thresholds_name_the_broken_figure() {
+    let th = Thresholds {
+        max_contacts: Some(0),
+        max_not_ok_pct: Some(2.0),
+        max_early_p99_ms: Some(10.0),
+        ..Thresholds::default()
+    };
+    let mut r = report(&[50, 51], 0, 0, 0);
+    assert_eq!(th.check(&r).len(), 1, "early p99 is 51 ms here");
+    r.early_latency_ms = Dist::of(&histogram_us(), "ms", 1e-3);
+    assert!(th.check(&r).is_empty(), "no early path: nothing to judge");
+    r.counts.collisions = 1;
+    r.counts.paths_not_ok_pct = 2.5;
+    let broken = th.check(&r);
+    assert_eq!(broken.len(), 2, "{broken:?}");
+    assert!(broken[0].starts_with("counts.collisions"));
+    assert!(broken[1].starts_with("counts.paths_not_ok_pct"));
+}
+
+#[test]
+fn contacts_are_listed_in_the_table() {
+    let mut r = report(&[50, 51], 0, 0, 0);
+    let c = robot_sim::Contact {
+        t_s: 12.5,
+        at: ipc_types::Point2::new(1.0, 2.0),
+        robot_speed: 0.0,
+        obstacle: 3,
+        obstacle_speed: 0.4,
+        depth: 0.02,
+        path_status: Some(ipc_types::PATH_OK),
+        doing: robot_sim::Doing::Waiting,
+    };
+    r.counts.contacts.push(ContactReport::from(&c));
+    let t = table(&r);
+    assert!(
+        t.contains("contact: t=12.50s v=0.00 obstacle 3 at 0.40 m/s depth 0.020 m waiting path OK"),
+        "{t}"
+    );
+    assert!(r.counts.contacts[0].stopped);
+}
+
+#[test]
 fn table_and_json_carry_every_figure() {
     let mut r = report(&[50, 51], 0, 0, 0);
     let t = table(&r);
@@ -158,6 +207,9 @@ fn table_and_json_carry_every_figure() {
         "IPC hop path (us)",
         "planner-daemon",
         "soak (observer)",
+        "snapshot->early path (ms)",
+        "final paths 310 (OK 300, STANDOFF 6, EVADE 4)",
+        "early paths 5 (OK 3, EVADE 2)",
         "result: ok",
     ] {
         assert!(t.contains(needle), "{needle} missing in\n{t}");
