@@ -1,6 +1,8 @@
 #!/bin/bash
-# Regenerates docs/soak-results/ (about 18 minutes): the 10-minute soak, the pinned run, and
-# the 64-obstacle and 50 ms-period runs. Run on a quiet machine; each run writes
+# Regenerates docs/soak-results/ (about 29 minutes): the 10-minute soaks on paper-dynamic
+# with its 4 obstacles and with 24, the pinned run, and the 64-obstacle and 50 ms-period runs.
+# The 10-minute runs check issue 11's limits (0 contacts, <= 2 % of final paths not OK, early
+# path p99 <= 10 ms, final path p99 <= budget + 2 ms): their exit status says whether they held. Run on a quiet machine; each run writes
 # <name>/soak.json, <name>/latency.svg and <name>/output.txt (the printed table).
 set -u
 cd "$(dirname "$0")/../.."
@@ -15,10 +17,14 @@ run() {
   echo "exit $?"
   tail -18 "$OUT/$name/output.txt"
 }
-run ten --duration-s 600
-run pinned --duration-s 120 --pin-planner 1 --pin-others 0
-run obst64-b50 --duration-s 60 --obstacles 64
-run obst64-b20 --duration-s 60 --obstacles 64 --budget-ms 20
-run p50-b50 --duration-s 60 --period-ms 50
-run p50-b30 --duration-s 60 --period-ms 50 --budget-ms 30
-run p50-b20 --duration-s 60 --period-ms 50 --budget-ms 20
+SAFE="--max-contacts 0 --max-early-p99-ms 10 --max-p99-ms 52"
+only=${1:-}
+want() { [ -z "$only" ] || [ "$only" = "$1" ]; }
+want ten && run ten --duration-s 600 $SAFE --max-not-ok-pct 2
+want obst24 && run obst24 --duration-s 600 --obstacles 24 $SAFE
+want obst64-b50 && run obst64-b50 --duration-s 120 --obstacles 64
+want pinned && run pinned --duration-s 120 --pin-planner 1 --pin-others 0
+want obst64-b20 && run obst64-b20 --duration-s 60 --obstacles 64 --budget-ms 20
+want p50-b50 && run p50-b50 --duration-s 60 --period-ms 50
+want p50-b30 && run p50-b30 --duration-s 60 --period-ms 50 --budget-ms 30
+want p50-b20 && run p50-b20 --duration-s 60 --period-ms 50 --budget-ms 20

@@ -30,6 +30,7 @@ pub mod publish;
 pub mod target;
 #[cfg(test)]
 mod tests;
+pub mod track;
 
 use std::time::Duration;
 
@@ -75,13 +76,17 @@ pub struct ReplanConfig {
     pub motion_periods: f64,
     /// Evaluations of an early path ([`Replanner::plan_early`]); 0: no early paths.
     pub early_evals: u64,
+    /// The track of a directed obstacle ([`track::Directed`]) over this many seconds ahead
+    /// is planned around, and a standing robot it would run over within it evades (s); 0:
+    /// off.
+    pub lookahead_s: f64,
 }
 
 impl Default for ReplanConfig {
     /// Bound model capped at 0.5 m, a time-aware horizon of 0.6 s (three periods of the
     /// paper's 0.2 s) with 50 ms of latency, evasion over 0.6 s, the paper's DWMR (0.5 m/s,
     /// 3 rad/s), standoff margin 0.1 m, motion margin 1.5 periods, early paths of 300
-    /// evaluations.
+    /// evaluations, a 4 s look-ahead along directed obstacles' tracks.
     fn default() -> Self {
         Self {
             model: Model::Bound,
@@ -93,6 +98,7 @@ impl Default for ReplanConfig {
             standoff_margin: 0.1,
             motion_periods: 1.5,
             early_evals: 300,
+            lookahead_s: 4.0,
         }
     }
 }
@@ -163,6 +169,8 @@ pub struct Replanner {
     snapshot: Option<Snapshot>,
     /// The snapshot's discs grown by their motion margins.
     motion: MotionMargin,
+    /// Which obstacles keep their heading.
+    directed: track::Directed,
     state: Option<RobotState>,
     trackers: [SeqTracker; 3],
     rejects: Rejects,
@@ -196,6 +204,7 @@ impl Replanner {
             },
             snapshot: None,
             motion: MotionMargin::new(cfg.motion_periods),
+            directed: track::Directed::default(),
             state: None,
             trackers: [SeqTracker::new(); 3],
             rejects: Rejects::default(),
@@ -259,6 +268,7 @@ impl Replanner {
         let obstacles: Vec<MovingDisc> = msg.moving().collect();
         let discs: Vec<_> = obstacles.iter().map(|m| m.disc).collect();
         self.motion.observe(&discs);
+        self.directed.observe(&obstacles);
         self.snapshot = Some(Snapshot {
             header: msg.header,
             obstacles,

@@ -124,6 +124,9 @@ fn bad_snapshots(good: &ObstacleSnapshot) -> Vec<(&'static str, ObstacleSnapshot
             "non_finite",
             bad(1003, |m| m.obstacles[0].r = f64::INFINITY),
         ),
+        // Motion: a NaN velocity or speed bound.
+        ("non_finite", bad(1010, |m| m.obstacles[0].vy = f64::NAN)),
+        ("non_finite", bad(1011, |m| m.speed_bound_mps = f64::NAN)),
         (
             "non_positive_radius",
             bad(1004, |m| m.obstacles[0].r = -1.0),
@@ -131,6 +134,16 @@ fn bad_snapshots(good: &ObstacleSnapshot) -> Vec<(&'static str, ObstacleSnapshot
         ("non_positive_radius", bad(1005, |m| m.obstacles[0].r = 0.0)),
         ("unknown_code", bad(1006, |m| m.flags = 0x80)),
         ("negative", bad(1007, |m| m.period_s = -0.2)),
+        // Motion: a negative or absurd speed bound, an obstacle faster than its bound.
+        ("out_of_range", bad(1012, |m| *m = m.with_motion(0.2, -0.5))),
+        ("out_of_range", bad(1013, |m| *m = m.with_motion(0.2, 1e6))),
+        (
+            "out_of_range",
+            bad(1014, |m| {
+                *m = m.with_motion(0.2, 0.5);
+                m.obstacles[0].vx = 3.0;
+            }),
+        ),
         (
             "future_stamp",
             bad(1008, |m| m.header.stamp_ns += 10_000_000_000),

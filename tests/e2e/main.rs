@@ -15,5 +15,6 @@ mod python_statuses;
 mod record;
 mod replay;
 mod soak;
+mod threats;
 mod trip;
 mod walled;

@@ -179,6 +179,17 @@ impl Soak {
     }
 }
 
+/// `path` relative to the working directory when it is under it (reports that are committed
+/// carry no machine paths), else as it is.
+fn shown(path: &Path) -> String {
+    std::env::current_dir()
+        .ok()
+        .and_then(|cwd| path.strip_prefix(cwd).ok())
+        .unwrap_or(path)
+        .display()
+        .to_string()
+}
+
 /// Runs the soak and returns what it measured (start-up failures are errors; a crash
 /// during the soak is a [`Report`] with a failure).
 pub fn run(cfg: &SoakConfig) -> Result<Report> {
@@ -190,7 +201,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
             out: out.clone(),
             duration: None,
             source: "soak".into(),
-            scenario: Some(cfg.system.scenario.display().to_string()),
+            scenario: Some(shown(&cfg.system.scenario)),
         })?),
         None => None,
     };
@@ -292,7 +303,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
         0
     };
     let info = RunInfo {
-        scenario: cfg.system.scenario.display().to_string(),
+        scenario: shown(&cfg.system.scenario),
         namespace: cfg.system.namespace.clone(),
         prefix: prefix.clone(),
         duration_s: cfg.duration.as_secs_f64(),

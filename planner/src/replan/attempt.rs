@@ -147,7 +147,8 @@ impl Replanner {
             Intent::Goal => self.goal.point,
         };
         let clearance = self.planner.config().path.clearance;
-        let discs = self.motion.grown(start, target, clearance).to_vec();
+        let mut discs = self.motion.grown(start, target, clearance).to_vec();
+        discs.extend(self.ghosts(&[start, target]));
         let world = World {
             start,
             goal: target,
@@ -217,6 +218,16 @@ impl Replanner {
             target: to,
             provenance: self.provenance(),
         }
+    }
+
+    /// The ghost discs along the directed obstacles' tracks ([`super::track`]), none within
+    /// the clearance of `keep_clear`.
+    pub(super) fn ghosts(&self, keep_clear: &[Point2]) -> Vec<Disc> {
+        let clearance = self.planner.config().path.clearance;
+        self.snapshot.as_ref().map_or_else(Vec::new, |s| {
+            self.directed
+                .ghosts(&s.obstacles, self.cfg.lookahead_s, clearance, keep_clear)
+        })
     }
 
     /// The last snapshot's discs as received.

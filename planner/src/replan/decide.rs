@@ -53,9 +53,12 @@ impl Replanner {
         }
         let pose = self.pose();
         let clearance = self.planner.config().path.clearance;
-        let discs = self.real_discs();
         let goal = self.goal.point;
         let start = pose.position();
+        // The snapshot's discs and the tracks of directed obstacles: a goal on such a track
+        // is as covered as one under an obstacle.
+        let mut discs = self.real_discs();
+        discs.extend(self.ghosts(&[start]));
         let inside = |p: Point2| discs.iter().any(|d| d.inflated(clearance).contains(p));
         let walled = if inside(start) {
             // The exact solver needs a free start: ask the grid instead.
@@ -96,11 +99,14 @@ impl Replanner {
         let clearance = self.planner.config().path.clearance;
         let bounds = self.planner.config().bounds;
         let horizon = self.cfg.evade_horizon_s;
+        let directed = self.directed.flags();
         let scene = Scene {
             pred: &pred,
             obstacles: &snap.obstacles,
             clearance,
             bounds,
+            directed: &directed,
+            lookahead: self.cfg.lookahead_s,
         };
         match evasion(&scene, pose, self.goal.point, self.cfg.agility, horizon) {
             Some(Evasion { to, .. }) => Some(to),
@@ -180,9 +186,13 @@ pub fn reachable_by_nearness(
     let [lb, ub] = bounds;
     let n = (((ub - lb) / STANDOFF_GRID).floor() as usize + 1).min(4096);
     let at = |i: usize| lb + i as f64 * STANDOFF_GRID;
+    // Squared distances: this runs over every cell of the field (no hypot in the loop).
     let is_free = |i: usize, j: usize| {
-        let p = Point2::new(at(i), at(j));
-        discs.iter().all(|d| p.dist(d.centre()) > d.r + free)
+        let (x, y) = (at(i), at(j));
+        discs.iter().all(|d| {
+            let (dx, dy, r) = (x - d.x, y - d.y, d.r + free);
+            dx * dx + dy * dy > r * r
+        })
     };
     let cell = |v: f64| (((v - lb) / STANDOFF_GRID).round().max(0.0) as usize).min(n - 1);
     // Each cell is tested once: `seen` cells are queued (free, or the start's own cell).
@@ -191,10 +201,12 @@ pub fn reachable_by_nearness(
     let first = (cell(start.x), cell(start.y));
     seen[first.1 * n + first.0] = true;
     queue.push_back((first.0, first.1, is_free(first.0, first.1)));
-    let mut out = Vec::new();
+    let mut out: Vec<(f64, Point2)> = Vec::new();
+    let d2 = |p: Point2| (p.x - goal.x) * (p.x - goal.x) + (p.y - goal.y) * (p.y - goal.y);
     while let Some((i, j, free_here)) = queue.pop_front() {
         if free_here {
-            out.push(Point2::new(at(i), at(j)));
+            let p = Point2::new(at(i), at(j));
+            out.push((d2(p), p));
         }
         for (di, dj) in [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)] {
             let (a, b) = (i as i64 + di, j as i64 + dj);
@@ -210,8 +222,9 @@ pub fn reachable_by_nearness(
             }
         }
     }
-    out.sort_by(|a, b| a.dist(goal).total_cmp(&b.dist(goal)));
-    out
+    // Nearest the goal first; ties keep the search order (a stable sort on the key).
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out.into_iter().map(|(_, p)| p).collect()
 }
 
 #[cfg(test)]

@@ -23,8 +23,16 @@ const STANDOFF_REACH: f64 = 6.0;
 const EVASION_DISTANCES: [f64; 5] = [0.25, 0.5, 0.75, 1.0, 1.5];
 /// Directions of the evasion candidates.
 const EVASION_DIRECTIONS: usize = 24;
-/// An evasion must improve the predicted clearance by at least this much (m).
+/// An evasion must improve the predicted clearance by at least this much (m) ...
 const EVASION_GAIN: f64 = 0.05;
+/// ... or, when a directed obstacle would run the robot over, how long it stays clear by
+/// at least this much (s).
+const LASTING_GAIN: f64 = 0.5;
+/// How long an evasion point should stay clear of the obstacles moving on with their
+/// velocity estimates after the robot arrives there (s): a point ahead of an obstacle on
+/// its track is safe for the short hold but is run over later, so the robot would be chased
+/// down the track; a point beside the track lasts.
+pub const EVASION_LASTING_S: f64 = 8.0;
 
 /// Points within `bounds` outside every disc of `discs` grown by `free` (m), on rings around
 /// `goal`, nearest the goal first (ties: in angle order from +x).
@@ -68,6 +76,29 @@ pub struct Evasion {
     pub gap: f64,
     /// The predicted clearance of staying put (m), for comparison.
     pub stay_gap: f64,
+    /// How long the point stays clear after arrival of the directed obstacles moving on in
+    /// a straight line with their velocity estimates, up to [`EVASION_LASTING_S`] (s).
+    pub lasting: f64,
+}
+
+/// The earliest time in `[from, from + horizon]` at which obstacle `m`, moving on in a
+/// straight line with its velocity estimate, comes within `reach` (m) of `q` (the centre
+/// distance); `None`: not within the horizon. Solved in closed form.
+pub fn linear_reach(m: &MovingDisc, q: Point2, reach: f64, from: f64, horizon: f64) -> Option<f64> {
+    let c = m.centre_at(from);
+    let (dx, dy) = (c.x - q.x, c.y - q.y);
+    let c0 = dx * dx + dy * dy - reach * reach;
+    if c0 <= 0.0 {
+        return Some(from);
+    }
+    let a = m.vx * m.vx + m.vy * m.vy;
+    let b = dx * m.vx + dy * m.vy; // half the linear coefficient
+    let disc = b * b - a * c0;
+    if a <= 0.0 || b >= 0.0 || disc < 0.0 {
+        return None; // still, moving away, or passing wide
+    }
+    let t = (-b - disc.sqrt()) / a;
+    (t <= horizon).then_some(from + t)
 }
 
 /// The world an evasion is chosen in: the prediction, the obstacles, the clearance and the
@@ -82,6 +113,12 @@ pub struct Scene<'a> {
     pub clearance: f64,
     /// The field's bounds.
     pub bounds: [f64; 2],
+    /// Per obstacle: directed ([`super::track::Directed`]), so its velocity estimate is
+    /// trusted to say where it goes.
+    pub directed: &'a [bool],
+    /// A standing robot that a directed obstacle would run over within this time evades
+    /// (s).
+    pub lookahead: f64,
 }
 
 /// How fast the robot moves and turns, for the arrival times of [`evasion`].
@@ -99,8 +136,11 @@ pub struct Agility {
 /// segment that enters no disc grown by `clearance` (one that already holds the robot must be
 /// left: the segment heads away from its centre), within `bounds`. `None` when no candidate
 /// beats staying put by [`EVASION_GAIN`] — or when staying is already safe over the hold
-/// (`stay_gap >= 0`). Among the candidates that are safe over the whole hold, the one nearest
-/// `goal` wins.
+/// (`stay_gap >= 0`) and no directed obstacle would run the robot over within the
+/// look-ahead. Among the candidates that are safe over the whole hold, the one that stays
+/// clear longest of the directed obstacles moving on with their velocity estimates wins (up
+/// to [`EVASION_LASTING_S`]: beside an obstacle's track, not ahead on it), then the one
+/// nearest `goal`.
 pub fn evasion(
     scene: &Scene<'_>,
     pose: Pose2,
@@ -113,10 +153,24 @@ pub fn evasion(
         obstacles,
         clearance,
         bounds,
+        directed,
+        lookahead,
     } = *scene;
     let p = pose.position();
+    // How long `q` stays clear, from `from` on, of the directed obstacles going on straight.
+    let lasting_at = |q: Point2, from: f64| {
+        let reached_at = obstacles
+            .iter()
+            .zip(directed.iter().chain(std::iter::repeat(&false)))
+            .filter(|(_, d)| **d)
+            .filter_map(|(m, _)| linear_reach(m, q, m.disc.r + clearance, from, EVASION_LASTING_S))
+            .fold(f64::INFINITY, f64::min);
+        (reached_at - from).min(EVASION_LASTING_S)
+    };
     let stay_gap = pred.worst_gap(obstacles, p, clearance, 0.0, hold);
-    if stay_gap >= 0.0 {
+    let stay_lasting = lasting_at(p, 0.0);
+    let run_over = stay_lasting < lookahead;
+    if stay_gap >= 0.0 && !run_over {
         return None;
     }
     let open = |q: Point2| {
@@ -153,16 +207,19 @@ pub fn evasion(
                 .worst_gap(obstacles, q, clearance, arrive, hold)
                 .min(pred.worst_gap(obstacles, p, clearance, 0.0, turn))
                 .min(pred.worst_gap(obstacles, mid, clearance, turn, 0.5 * d / agility.v));
+            let lasting = lasting_at(q, arrive);
             let e = Evasion {
                 to: q,
                 gap,
                 stay_gap,
+                lasting,
             };
-            if gap >= 0.0
-                && best_safe
-                    .as_ref()
-                    .is_none_or(|b| q.dist(goal) < b.to.dist(goal))
-            {
+            // Safe over the hold: the longest lasting wins, then the nearest the goal.
+            let beats = |b: &Evasion| {
+                lasting > b.lasting + 1e-9
+                    || (lasting >= b.lasting - 1e-9 && q.dist(goal) < b.to.dist(goal))
+            };
+            if gap >= 0.0 && best_safe.as_ref().is_none_or(beats) {
                 best_safe = Some(e.clone());
             }
             if best.as_ref().is_none_or(|b| gap > b.gap) {
@@ -170,9 +227,10 @@ pub fn evasion(
             }
         }
     }
-    best_safe
-        .or(best)
-        .filter(|b| b.gap > stay_gap + EVASION_GAIN)
+    best_safe.or(best).filter(|b| {
+        b.gap > stay_gap + EVASION_GAIN
+            || (run_over && b.gap >= 0.0 && b.lasting > stay_lasting + LASTING_GAIN)
+    })
 }
 
 /// `n >= 2` points evenly spaced from `a` to `b`, both included.
@@ -201,6 +259,8 @@ mod tests {
             obstacles,
             clearance: 0.3,
             bounds: BOUNDS,
+            directed: &[],
+            lookahead: 4.0,
         }
     }
 
@@ -242,6 +302,68 @@ mod tests {
         assert_eq!(
             evasion(&scene(&bound(), &far), pose, GOAL, AGILE, 1.0),
             None
+        );
+    }
+
+    #[test]
+    fn a_robot_on_an_obstacles_track_steps_aside_instead_of_running_ahead() {
+        // An obstacle comes along the x axis at 0.4 m/s; the goal lies behind the robot on
+        // the track, so "nearest the goal" alone would flee down the track.
+        let obstacles = [MovingDisc::new(Disc::new(1.0, 0.0, 0.5), -0.4, 0.0)];
+        let pose = Pose2::new(0.0, 0.0, 0.0);
+        let goal = Point2::new(-8.0, 0.0);
+        let pred = bound();
+        let directed = Scene {
+            directed: &[true],
+            ..scene(&pred, &obstacles)
+        };
+        let e = evasion(&directed, pose, goal, AGILE, 0.6).unwrap();
+        assert!(
+            e.to.y.abs() >= 0.5 + 0.3,
+            "off the swept corridor: {:?}",
+            e.to
+        );
+        assert_eq!(e.lasting, EVASION_LASTING_S);
+    }
+
+    #[test]
+    fn a_directed_obstacle_still_far_off_makes_a_standing_robot_step_aside_early() {
+        // 2 m away at 0.4 m/s: no region reaches the robot within the hold, but the obstacle
+        // would run it over in 3 s, within the 4 s look-ahead.
+        let obstacles = [MovingDisc::new(Disc::new(2.0, 0.0, 0.5), -0.4, 0.0)];
+        let pose = Pose2::new(0.0, 0.0, 0.0);
+        let pred = bound();
+        let random = scene(&pred, &obstacles);
+        assert_eq!(
+            evasion(&random, pose, GOAL, AGILE, 0.6),
+            None,
+            "not directed"
+        );
+        let directed = Scene {
+            directed: &[true],
+            ..random
+        };
+        let e = evasion(&directed, pose, GOAL, AGILE, 0.6).unwrap();
+        assert!(e.to.y.abs() >= 0.8, "beside the track: {:?}", e.to);
+        assert!(e.gap >= 0.0);
+    }
+
+    #[test]
+    fn linear_reach_by_hand() {
+        // Centre 3 m away closing at 1 m/s, reach 1 m: 2 s.
+        let m = MovingDisc::new(Disc::new(3.0, 0.0, 0.5), -1.0, 0.0);
+        let q = Point2::new(0.0, 0.0);
+        assert!((linear_reach(&m, q, 1.0, 0.0, 10.0).unwrap() - 2.0).abs() < 1e-12);
+        assert!((linear_reach(&m, q, 1.0, 0.5, 10.0).unwrap() - 2.0).abs() < 1e-12);
+        assert_eq!(linear_reach(&m, q, 1.0, 0.0, 1.5), None);
+        // Passing 1.5 m wide of q never comes within 1 m; moving away never does.
+        let wide = MovingDisc::new(Disc::new(3.0, 1.5, 0.5), -1.0, 0.0);
+        assert_eq!(linear_reach(&wide, q, 1.0, 0.0, 10.0), None);
+        let away = MovingDisc::new(Disc::new(3.0, 0.0, 0.5), 1.0, 0.0);
+        assert_eq!(linear_reach(&away, q, 1.0, 0.0, 10.0), None);
+        assert_eq!(
+            linear_reach(&away, Point2::new(2.5, 0.0), 1.0, 0.0, 10.0),
+            Some(0.0)
         );
     }
 

@@ -103,6 +103,10 @@ struct Args {
     /// Dynamic: the daemon's early paths (evaluations, 0 = none) [default: the daemon's].
     #[arg(long)]
     early_evals: Option<u64>,
+    /// Dynamic: the daemon's look-ahead along directed obstacles' tracks (s, 0 = off)
+    /// [default: the daemon's].
+    #[arg(long, value_parser = range_parser(0.0, 20.0), allow_hyphen_values = true)]
+    lookahead_s: Option<f64>,
     /// Dynamic: the daemon's standoff margin (m) [default: the daemon's].
     #[arg(long, value_parser = range_parser(0.0, 5.0), allow_hyphen_values = true)]
     standoff_margin_m: Option<f64>,
@@ -258,6 +262,7 @@ fn dynamic_defaults(a: &Args) -> DynamicParams {
             evade_horizon_s: a.evade_horizon_s.unwrap_or(r.evade_horizon_s),
             early_evals: a.early_evals.unwrap_or(r.early_evals),
             standoff_margin: a.standoff_margin_m.unwrap_or(r.standoff_margin),
+            lookahead_s: a.lookahead_s.unwrap_or(r.lookahead_s),
             ..r
         },
         ..d

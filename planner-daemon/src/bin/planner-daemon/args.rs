@@ -56,6 +56,11 @@ pub struct Args {
     /// 1000000; 0: no early paths).
     #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(0..=1_000_000))]
     pub early_evals: u64,
+    /// Along the track of an obstacle that keeps its heading (its velocity agreed over four
+    /// snapshots) this many seconds ahead are planned around, and a standing robot it would
+    /// run over within them steps aside (s, 0 to 20; 0: off).
+    #[arg(long, default_value_t = 4.0, value_parser = range_parser(0.0, 20.0), allow_hyphen_values = true)]
+    pub lookahead_s: f64,
     /// Obstacle periods without a snapshot before the last path is declared stale (>= 1).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..))]
     pub stale_periods: u32,
@@ -83,6 +88,7 @@ impl Args {
             standoff_margin: self.standoff_margin_m,
             motion_periods: self.motion_periods,
             early_evals: self.early_evals,
+            lookahead_s: self.lookahead_s,
             ..ReplanConfig::default()
         }
     }
