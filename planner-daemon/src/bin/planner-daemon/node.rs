@@ -250,6 +250,7 @@ impl Daemon<'_> {
 
     fn replan(&mut self) {
         self.take_state();
+        let trapped = self.replanner.trapped();
         // A snapshot that cuts the current path gets a safe path at once, the full plan after.
         if let Some(early) = self.replanner.plan_early() {
             self.publish(&early);
@@ -269,6 +270,13 @@ impl Daemon<'_> {
                 }
             }
             Err(reason) => debug!(?reason, "not planning"),
+        }
+        if self.replanner.trapped() > trapped {
+            warn!(
+                trapped = self.replanner.trapped(),
+                "trapped: an obstacle will reach the standing robot and no reachable point is \
+                 safer (closed in from every side); it stays where it is"
+            );
         }
     }
 
@@ -358,6 +366,7 @@ impl Daemon<'_> {
                 max_ms = s.max_ms,
                 overruns = s.overruns,
                 rejects = self.replanner.rejects().total(),
+                trapped = self.replanner.trapped(),
                 "summary"
             );
         }
