@@ -11,13 +11,17 @@
 //! ```c
 //! typedef struct { ReplanHeader header; double x, y; } ReplanGoal;         /* "replan::Goal" */
 //! ```
-//! A receiver rejects a non-finite coordinate or a stamp in its future ([`Goal::validate`]).
+//! A receiver rejects a non-finite coordinate, one beyond ±[`crate::ranges::WORLD_LIMIT_M`] or a
+//! stamp in its future ([`Goal::validate`]); the planner and the simulator also reject a goal
+//! outside their scenario's bounds ([`Goal::validate_within`]): one WARN per kind, the last
+//! good goal kept.
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
 use crate::header::{FUTURE_TOLERANCE_NS, Header};
 use crate::message::{self, Message, MessageError};
+use crate::ranges;
 use crate::world::Point2;
 
 /// A new goal request.
@@ -45,6 +49,15 @@ impl Goal {
         }
     }
 
+    /// [`Message::validate`], and the goal inside the receiver's world `[lb, ub]²` (its
+    /// scenario's `bounds`): what the planner and the simulator accept. A goal outside is an
+    /// [`MessageError::OutOfRange`] naming the coordinate, the value and the bounds.
+    pub fn validate_within(&self, now_ns: u64, [lb, ub]: [f64; 2]) -> Result<(), MessageError> {
+        self.validate(now_ns)?;
+        message::in_range("goal.x", 0, self.x, lb, ub)?;
+        message::in_range("goal.y", 0, self.y, lb, ub)
+    }
+
     /// The goal position.
     pub fn point(&self) -> Point2 {
         Point2::new(self.x, self.y)
@@ -65,7 +78,9 @@ impl Message for Goal {
             now_ns,
             FUTURE_TOLERANCE_NS,
         )?;
-        message::finite("goal", &[self.x, self.y])
+        message::finite("goal", &[self.x, self.y])?;
+        message::ranged("goal.x", 0, self.x, ranges::message("Goal.x"))?;
+        message::ranged("goal.y", 0, self.y, ranges::message("Goal.y"))
     }
 }
 

@@ -23,6 +23,7 @@ pub mod layout;
 pub mod message;
 pub mod obstacles;
 pub mod path;
+pub mod ranges;
 pub mod robot_state;
 pub mod scenario;
 pub mod service;

@@ -274,6 +274,25 @@ pub(crate) fn in_range(
     })
 }
 
+/// `Err(OutOfRange)` unless `value` lies in the documented `range` ([`crate::ranges`]).
+pub(crate) fn ranged(
+    field: &'static str,
+    index: usize,
+    value: f64,
+    range: &crate::ranges::Range,
+) -> Result<(), MessageError> {
+    if range.contains(value) {
+        return Ok(());
+    }
+    Err(MessageError::OutOfRange {
+        field,
+        index,
+        value,
+        lo: range.lo,
+        hi: range.hi,
+    })
+}
+
 /// `Err(CountAboveCapacity)` when `count > capacity`.
 pub(crate) fn count_fits(
     field: &'static str,

@@ -32,7 +32,8 @@
 //! } ReplanObstacleSnapshot;                                                   /* "replan::ObstacleSnapshot.v2" */
 //! ```
 //! A receiver rejects a snapshot whose `count` exceeds 64, any non-finite coordinate, radius
-//! or velocity, a radius ≤ 0, a negative or non-finite `period_s`, a speed bound outside
+//! or velocity, a coordinate or radius beyond [`crate::ranges::WORLD_LIMIT_M`], a radius ≤ 0, a
+//! `period_s` outside `0 ..= 3600`, a speed bound outside
 //! `0 ..= MAX_SPEED_BOUND_MPS`, a speed above the bound, unknown flag bits, or a stamp in its
 //! future ([`ObstacleSnapshot::validate`]).
 
@@ -41,6 +42,7 @@ use iceoryx2::prelude::ZeroCopySend;
 
 use crate::header::{FUTURE_TOLERANCE_NS, Header};
 use crate::message::{self, CapacityError, Message, MessageError};
+use crate::ranges;
 use crate::world::{Disc, MovingDisc};
 
 /// Capacity of [`ObstacleSnapshot::obstacles`].
@@ -249,6 +251,12 @@ impl Message for ObstacleSnapshot {
         }
         message::finite("period_s", &[self.period_s])?;
         message::non_negative("period_s", self.period_s)?;
+        message::ranged(
+            "period_s",
+            0,
+            self.period_s,
+            ranges::message("ObstacleSnapshot.period_s"),
+        )?;
         message::finite("speed_bound_mps", &[self.speed_bound_mps])?;
         message::in_range(
             "speed_bound_mps",
@@ -273,6 +281,24 @@ impl Message for ObstacleSnapshot {
                     value: o.r,
                 });
             }
+            message::ranged(
+                "obstacles.x",
+                index,
+                o.x,
+                ranges::message("ObstacleSnapshot.obstacles.x"),
+            )?;
+            message::ranged(
+                "obstacles.y",
+                index,
+                o.y,
+                ranges::message("ObstacleSnapshot.obstacles.y"),
+            )?;
+            message::ranged(
+                "obstacles.r",
+                index,
+                o.r,
+                ranges::message("ObstacleSnapshot.obstacles.r"),
+            )?;
             message::in_range(
                 "obstacles.speed",
                 index,

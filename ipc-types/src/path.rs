@@ -33,7 +33,8 @@
 //! STANDOFF or EVADE), whose `goal_seq` is its goal and whose stamp is fresh; at the end of a
 //! STANDOFF path it waits (the goal is covered, the planner sends the rest when it clears).
 //!
-//! A receiver rejects a path whose `count` exceeds 128, a non-finite waypoint, a NaN or negative
+//! A receiver rejects a path whose `count` exceeds 128, a non-finite waypoint or one beyond
+//! ±[`crate::ranges::WORLD_LIMIT_M`], a NaN or negative
 //! cost/length/duration, a NaN clearance, an unknown status, phase, reason or algorithm, a
 //! followable status with fewer than 2 waypoints, or any of its three stamps in its future
 //! ([`PlannedPath::validate`]).
@@ -43,6 +44,7 @@ use iceoryx2::prelude::ZeroCopySend;
 
 use crate::header::{FUTURE_TOLERANCE_NS, Header};
 use crate::message::{self, CapacityError, Message, MessageError};
+use crate::ranges;
 use crate::robot_state::NO_SEQ;
 use crate::world::Point2;
 
@@ -315,6 +317,14 @@ impl Message for PlannedPath {
                     index,
                     value,
                 });
+            }
+            for v in w {
+                message::ranged(
+                    "waypoints",
+                    index,
+                    *v,
+                    ranges::message("PlannedPath.waypoints"),
+                )?;
             }
         }
         if path_is_followable(self.status) && self.count < 2 {

@@ -40,6 +40,7 @@ use iceoryx2::prelude::ZeroCopySend;
 
 use crate::header::{FUTURE_TOLERANCE_NS, Header};
 use crate::message::{self, Message, MessageError};
+use crate::ranges;
 use crate::world::{Point2, Pose2};
 
 /// "No such message": the value of `goal_seq`/`path_seq` before any goal or path.
@@ -195,6 +196,18 @@ impl Message for RobotState {
         message::finite("odom", &[self.odom.x, self.odom.y, self.odom.theta])?;
         message::finite("truth", &[self.truth.x, self.truth.y, self.truth.theta])?;
         message::finite("velocity", &[self.v_mps, self.omega_radps])?;
+        for (field, range, values) in [
+            ("odom", "RobotState.odom.x|y", [self.odom.x, self.odom.y]),
+            (
+                "truth",
+                "RobotState.truth.x|y",
+                [self.truth.x, self.truth.y],
+            ),
+        ] {
+            for (index, v) in values.into_iter().enumerate() {
+                message::ranged(field, index, v, ranges::message(range))?;
+            }
+        }
         message::finite("distance_m", &[self.distance_m])?;
         message::non_negative("distance_m", self.distance_m)?;
         if self.goal_seq != NO_SEQ {

@@ -10,7 +10,7 @@
 //! start_jitter = 1.0          # m, radius of the Monte Carlo start disc (>= 0)
 //! goal_jitter = 1.0           # m
 //! [dynamics]                  # optional: obstacles move
-//! period_s = 0.2              # s, > 0
+//! period_s = 0.2              # s, 0.001 ..= 3600
 //! radius = 2.0                # m, > 0: how far an obstacle may stray from its home
 //! max_step = 0.1              # m per period, >= 0
 //! [[obstacles]]               # optional, at most MAX_OBSTACLES (64)
@@ -20,10 +20,10 @@
 //! ```
 //!
 //! Loading rejects, with one message naming the file, the line, the key and the value:
-//! unknown or missing keys, wrong types, arrays of the wrong length, non-finite numbers,
-//! `r <= 0`, `lb >= ub`, a start or goal outside the bounds or inside an obstacle, negative
-//! jitter, non-positive `period_s`/`radius`, negative `max_step`, more than 64 obstacles, an
-//! empty name. Keys are written as paths: `start`, `dynamics.period_s`, `obstacles[2].r`
+//! unknown or missing keys, wrong types, arrays of the wrong length, non-finite numbers, and
+//! every value outside its documented range ([`crate::ranges::SCENARIO`], listed in
+//! `docs/reliability.md`): e.g. `r <= 0`, `lb >= ub`, a start or goal outside the bounds or
+//! inside an obstacle, `period_s` below 1 ms, more than 64 obstacles, an empty name. Keys are written as paths: `start`, `dynamics.period_s`, `obstacles[2].r`
 //! (0-based index).
 
 mod locate;
@@ -37,7 +37,8 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::obstacles::MAX_OBSTACLES;
+use crate::obstacles::{MAX_OBSTACLES, MAX_SPEED_BOUND_MPS};
+use crate::ranges;
 use crate::world::{Disc, Point2};
 
 /// The obstacle period of a static scenario (s): the feed republishes its snapshot this often
@@ -322,26 +323,31 @@ impl Scenario {
     }
 
     fn check(&self) -> Result<(), Problem> {
-        if self.name.trim().is_empty() {
-            return Err(Problem::new(
-                "name",
-                format!("{:?}", self.name),
-                "must not be empty",
-            ));
+        let name_len = self.name.trim().chars().count() as f64;
+        if !ranges::scenario("name").contains(name_len) {
+            let value = format!("{:?}", self.name);
+            let reason = ranges::scenario("name").outside(&format!("{name_len} characters"));
+            return Err(Problem::new("name", value, reason));
         }
         finite("bounds", &[self.lb, self.ub])?;
+        let value = format!("[{}, {}]", self.lb, self.ub);
+        for v in [self.lb, self.ub] {
+            ranges::scenario("bounds")
+                .check(v)
+                .map_err(|reason| Problem::new("bounds", value.clone(), reason))?;
+        }
         if self.lb >= self.ub {
-            let value = format!("[{}, {}]", self.lb, self.ub);
             return Err(Problem::new("bounds", value, "lb must be < ub"));
         }
-        finite("start_heading", &[self.start_heading])?;
+        in_range("start_heading", "start_heading", self.start_heading)?;
         for (key, v) in [
             ("start_jitter", self.start_jitter),
             ("goal_jitter", self.goal_jitter),
         ] {
-            finite(key, &[v])?;
-            if v < 0.0 {
-                return Err(Problem::new(key, v.to_string(), "must be >= 0"));
+            in_range(key, key, v)?;
+            if v > self.ub - self.lb {
+                let reason = format!("must be at most ub − lb = {}", self.ub - self.lb);
+                return Err(Problem::new(key, v.to_string(), reason));
             }
         }
         if self.obstacles.len() > MAX_OBSTACLES {
@@ -349,19 +355,16 @@ impl Scenario {
             return Err(Problem::new(
                 "obstacles",
                 value,
-                format!("at most {MAX_OBSTACLES} obstacles"),
+                ranges::scenario("obstacles").outside(&self.obstacles.len().to_string()),
             ));
         }
         for (i, o) in self.obstacles.iter().enumerate() {
-            finite(&format!("obstacles[{i}].x"), &[o.x])?;
-            finite(&format!("obstacles[{i}].y"), &[o.y])?;
-            finite(&format!("obstacles[{i}].r"), &[o.r])?;
-            if o.r <= 0.0 {
-                return Err(Problem::new(
-                    format!("obstacles[{i}].r"),
-                    o.r.to_string(),
-                    "must be > 0",
-                ));
+            for (field, v) in [("x", o.x), ("y", o.y), ("r", o.r)] {
+                in_range(
+                    &format!("obstacles[{i}].{field}"),
+                    &format!("obstacles[i].{field}"),
+                    v,
+                )?;
             }
         }
         self.check_endpoint("start", self.start)?;
@@ -370,18 +373,19 @@ impl Scenario {
             for (key, v) in [
                 ("dynamics.period_s", d.period_s),
                 ("dynamics.radius", d.radius),
+                ("dynamics.max_step", d.max_step),
             ] {
-                finite(key, &[v])?;
-                if v <= 0.0 {
-                    return Err(Problem::new(key, v.to_string(), "must be > 0"));
-                }
+                in_range(key, key, v)?;
             }
-            finite("dynamics.max_step", &[d.max_step])?;
-            if d.max_step < 0.0 {
+            let speed = d.max_step.min(2.0 * d.radius) / d.period_s;
+            if speed > MAX_SPEED_BOUND_MPS {
                 return Err(Problem::new(
                     "dynamics.max_step",
                     d.max_step.to_string(),
-                    "must be >= 0",
+                    format!(
+                        "min(max_step, 2 radius) / period_s = {speed} m/s is above the \
+                         {MAX_SPEED_BOUND_MPS} m/s a snapshot's speed bound may carry"
+                    ),
                 ));
             }
         }
@@ -409,6 +413,16 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// `value` of `key` non-finite or outside the documented range of `range_key`
+/// ([`ranges::SCENARIO`]).
+fn in_range(key: &str, range_key: &str, value: f64) -> Result<(), Problem> {
+    finite(key, &[value])?;
+    ranges::scenario(range_key)
+        .check(value)
+        .map(|_| ())
+        .map_err(|reason| Problem::new(key, ranges::num(value), reason))
 }
 
 fn finite(key: &str, values: &[f64]) -> Result<(), Problem> {
