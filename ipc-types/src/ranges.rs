@@ -386,7 +386,7 @@ pub const MESSAGES: &[Range] = &[
         Kind::Real,
         0.0,
         MAX_SPEED_BOUND_MPS,
-        "|(vx, vy)|",
+        "the norm of (vx, vy)",
     )
     .rule("at most the snapshot's `speed_bound_mps`"),
     Range::new(
@@ -463,7 +463,7 @@ pub const MESSAGES: &[Range] = &[
         "±10 km: the robot is told where to drive",
     ),
     Range::new(
-        "RobotState.odom.x|y",
+        "RobotState.odom.x/y",
         "m",
         Kind::Real,
         -WORLD_LIMIT_M,
@@ -471,7 +471,7 @@ pub const MESSAGES: &[Range] = &[
         "±10 km: the planner plans from it",
     ),
     Range::new(
-        "RobotState.truth.x|y",
+        "RobotState.truth.x/y",
         "m",
         Kind::Real,
         -WORLD_LIMIT_M,
@@ -483,7 +483,7 @@ pub const MESSAGES: &[Range] = &[
         "m",
         Kind::Real,
         0.0,
-        f64::MAX,
+        f64::INFINITY,
         "odometer: finite, not negative",
     ),
     Range::new(

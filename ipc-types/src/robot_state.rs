@@ -197,10 +197,10 @@ impl Message for RobotState {
         message::finite("truth", &[self.truth.x, self.truth.y, self.truth.theta])?;
         message::finite("velocity", &[self.v_mps, self.omega_radps])?;
         for (field, range, values) in [
-            ("odom", "RobotState.odom.x|y", [self.odom.x, self.odom.y]),
+            ("odom", "RobotState.odom.x/y", [self.odom.x, self.odom.y]),
             (
                 "truth",
-                "RobotState.truth.x|y",
+                "RobotState.truth.x/y",
                 [self.truth.x, self.truth.y],
             ),
         ] {

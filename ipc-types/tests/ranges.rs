@@ -271,12 +271,12 @@ fn validate_with(field: &str, v: f64) -> Option<Vec<Result<(), ipc_types::Messag
             p.waypoints[1][0] = v;
             one(p.validate(NOW))
         }
-        "RobotState.odom.x|y" => {
+        "RobotState.odom.x/y" => {
             let mut s = state();
             s.odom.y = v;
             one(s.validate(NOW))
         }
-        "RobotState.truth.x|y" => {
+        "RobotState.truth.x/y" => {
             let mut s = state();
             s.truth.x = v;
             one(s.validate(NOW))

@@ -15,6 +15,7 @@
 
 pub mod cli;
 pub mod exit;
+pub mod ranges;
 pub mod transport;
 
 pub use exit::{BadInput, daemon_main, exit_code, tool_main};

@@ -4,8 +4,9 @@
 
 use clap::Args;
 use ipc_types::scenario::Scenario;
+use node_runtime::ranges::{self, int, real};
 use planner::optim::Algorithm;
-use planner::path::{MAX_HANDLES, PathParams};
+use planner::path::PathParams;
 use planner::plan::{PlannerConfig, Variant};
 
 /// The clearance of the daemon when `--clearance` is not given (m): robot radius 0.2 plus a
@@ -25,18 +26,18 @@ pub struct PlannerFlags {
     /// paper (as published) or refined (seeded from exact routes, locally refined).
     #[arg(long, default_value = "refined")]
     pub variant: Variant,
-    /// Population size N (>= 4).
-    #[arg(long, default_value_t = 100, value_parser = parse_agents)]
+    /// Population size N (4 to 10000).
+    #[arg(long, default_value_t = 100, value_parser = int::<usize>(&ranges::AGENTS))]
     pub agents: usize,
-    /// Handling points n (decision vector of 2n numbers), 1..=64.
-    #[arg(long, default_value_t = 3, value_parser = parse_handles)]
+    /// Handling points n (decision vector of 2n numbers), 1 to 64.
+    #[arg(long, default_value_t = 3, value_parser = int::<usize>(&ranges::HANDLES))]
     pub handles: usize,
     /// Seed of every random draw.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Obstacle inflation (m, >= 0): robot radius plus margin. Default: 0.3 for the daemon
+    /// Obstacle inflation (m, 0 to 100): robot radius plus margin. Default: 0.3 for the daemon
     /// (robot radius 0.2 + margin 0.1), 0 for `plan` (a point robot, as in the paper).
-    #[arg(long, value_parser = parse_clearance, allow_hyphen_values = true)]
+    #[arg(long, value_parser = real(&ranges::CLEARANCE), allow_hyphen_values = true)]
     pub clearance: Option<f64>,
 }
 
@@ -61,27 +62,6 @@ impl PlannerFlags {
             warm_start,
             ..PlannerConfig::default()
         }
-    }
-}
-
-fn parse_agents(s: &str) -> Result<usize, String> {
-    match s.parse::<usize>() {
-        Ok(n) if n >= 4 => Ok(n),
-        _ => Err(format!("'{s}' is not an integer >= 4")),
-    }
-}
-
-fn parse_handles(s: &str) -> Result<usize, String> {
-    match s.parse::<usize>() {
-        Ok(n) if (1..=MAX_HANDLES).contains(&n) => Ok(n),
-        _ => Err(format!("'{s}' is not an integer in 1..={MAX_HANDLES}")),
-    }
-}
-
-fn parse_clearance(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(m) if m.is_finite() && m >= 0.0 => Ok(m),
-        _ => Err(format!("'{s}' is not a finite number of metres >= 0")),
     }
 }
 
@@ -114,7 +94,9 @@ mod tests {
 
     #[test]
     fn out_of_range_values_are_rejected_naming_the_flag() {
-        let cases: [&[&str]; 6] = [
+        let cases: [&[&str]; 8] = [
+            &["--agents", "100000000"],
+            &["--clearance", "1e9"],
             &["--clearance", "-0.1"],
             &["--clearance", "nan"],
             &["--agents", "3"],
@@ -127,6 +109,11 @@ mod tests {
             assert_eq!(err.exit_code(), 2, "{case:?}");
             assert!(err.to_string().contains(case[0]), "{case:?}: {err}");
         }
+    }
+
+    #[test]
+    fn the_handles_range_is_the_path_models() {
+        assert_eq!(ranges::HANDLES.range.hi, planner::path::MAX_HANDLES as f64);
     }
 
     #[test]

@@ -278,6 +278,10 @@ impl Replanner {
     /// Takes a received goal; `Ok(true)` when it changes the goal (the warm-start population
     /// is then dropped: the new trip starts cold).
     pub fn accept_goal(&mut self, msg: &Goal, now_ns: u64) -> Result<bool, Rejected> {
+        // A goal outside the world (issue 15: a goal in millimetres) is rejected before its
+        // sequence counts, so the last good goal stays and a corrected resend is accepted.
+        msg.validate_within(now_ns, self.planner.config().bounds)
+            .map_err(|error| self.reject(Stream::Goal, error))?;
         self.check(Stream::Goal, msg, now_ns)?;
         let target = GoalTarget {
             seq: msg.header.seq,

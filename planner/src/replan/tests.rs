@@ -403,3 +403,22 @@ fn plan_times_summarise_p50_max_and_overruns() {
         "exactly +5 ms is no overrun"
     );
 }
+
+#[test]
+fn a_goal_outside_the_bounds_is_rejected_once_per_kind_and_the_last_good_goal_kept() {
+    // issue 15: a goal sent in millimetres (x = 1e9) used to be planned toward.
+    let mut sut = replanner();
+    let before = sut.goal();
+    let [_, ub] = sut.planner.config().bounds;
+    for (seq, x) in [(1, 1e9), (2, ub + 1.0)] {
+        let far = Goal::new(header(seq), Point2::new(x, 0.0));
+        let e = sut.accept_goal(&far, NOW).unwrap_err();
+        assert_eq!(e.error.kind(), MessageErrorKind::OutOfRange, "{x}");
+        assert_eq!(e.count, seq, "counted per kind");
+        assert_eq!(sut.goal(), before);
+    }
+    // The corrected goal of the same seq is then accepted.
+    let good = Goal::new(header(2), Point2::new(1.0, 1.0));
+    assert_eq!(sut.accept_goal(&good, NOW), Ok(true));
+    assert_eq!(sut.goal().seq, 2);
+}

@@ -9,9 +9,10 @@ use std::time::Duration;
 
 use clap::Parser;
 use ipc_types::scenario::Scenario;
-use ipc_types::{Disc, Dynamics, MAX_OBSTACLES, STATIC_PERIOD_S};
+use ipc_types::{Disc, Dynamics, MAX_OBSTACLES, MAX_SPEED_BOUND_MPS, STATIC_PERIOD_S};
 use node_runtime::BadInput;
 use node_runtime::cli::NodeArgs;
+use node_runtime::ranges::{self, int, real};
 use obstacle_feed::{ObstacleField, extra_obstacles};
 
 /// Radius range (m) of the `--obstacles` extra obstacles.
@@ -32,14 +33,15 @@ pub struct Args {
     pub seed: u64,
     /// Period override (ms, 1 to 3600000): the dynamics' `period_s`, or the heartbeat of a
     /// static scenario (default 200 ms).
-    #[arg(long, value_parser = parse_period_ms, allow_hyphen_values = true)]
+    #[arg(long, value_parser = real(&ranges::PERIOD_MS), allow_hyphen_values = true)]
     pub period_ms: Option<f64>,
-    /// Largest obstacle step per period override (m, >= 0); dynamic scenarios only.
-    #[arg(long, value_parser = parse_non_negative, allow_hyphen_values = true)]
+    /// Largest obstacle step per period override (m, 0 to 10000); dynamic scenarios only, and
+    /// min(max_step, 2 radius) / period at most 50 m/s (the speed bound a snapshot carries).
+    #[arg(long, value_parser = real(&ranges::MAX_STEP), allow_hyphen_values = true)]
     pub max_step: Option<f64>,
     /// Extra obstacles placed at random (reproducible from --seed), radius 0.3..1.0 m,
-    /// clear of start, goal and each other; the total is capped at 64.
-    #[arg(long, default_value_t = 0)]
+    /// clear of start, goal and each other (0 to 64; the total is capped at 64).
+    #[arg(long, default_value_t = 0, value_parser = int::<usize>(&ranges::OBSTACLES))]
     pub obstacles: usize,
 }
 
@@ -100,6 +102,22 @@ fn dynamics(scenario: &Scenario, args: &Args) -> Result<Option<Dynamics>, BadInp
     if let Some(m) = args.max_step {
         d.max_step = m;
     }
+    let speed = d.max_step.min(2.0 * d.radius) / d.period_s;
+    if speed > MAX_SPEED_BOUND_MPS {
+        let flag = if args.max_step.is_some() {
+            "--max-step"
+        } else {
+            "--period-ms"
+        };
+        return Err(BadInput::new(
+            flag,
+            format!(
+                "max_step {} m per period {} s is {speed} m/s, above the {MAX_SPEED_BOUND_MPS} m/s \
+                 a snapshot's speed bound may carry",
+                d.max_step, d.period_s
+            ),
+        ));
+    }
     Ok(Some(d))
 }
 
@@ -132,25 +150,6 @@ fn homes(scenario: &Scenario, args: &Args) -> Result<Vec<Disc>, BadInput> {
         homes.extend(extra);
     }
     Ok(homes)
-}
-
-/// Longest accepted `--period-ms` (one hour).
-const MAX_PERIOD_MS: f64 = 3_600_000.0;
-
-fn parse_period_ms(s: &str) -> Result<f64, String> {
-    match s.trim().parse::<f64>() {
-        Ok(v) if (1.0..=MAX_PERIOD_MS).contains(&v) => Ok(v),
-        _ => Err(format!(
-            "'{s}' is not a number of ms in [1, {MAX_PERIOD_MS}]"
-        )),
-    }
-}
-
-fn parse_non_negative(s: &str) -> Result<f64, String> {
-    match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-        _ => Err(format!("'{s}' is not a finite number >= 0")),
-    }
 }
 
 #[cfg(test)]
@@ -197,6 +196,8 @@ mod tests {
             &["--namespace", "a/b"],
             &["--start", "1"],
             &["--obstacles", "-1"],
+            &["--obstacles", "65"],
+            &["--max-step", "1e9"],
         ] {
             let err = args(bad).unwrap_err();
             assert_eq!(err.exit_code(), 2, "{bad:?}");

@@ -5,8 +5,10 @@
 //! cargo run --release --bin plan -- --scenario scenarios/paper-static.toml \
 //!     --evaluate 1.5,3,4.5,3,4,5
 //! ```
-//! Errors (bad flags, unknown algorithm, start or goal inside an obstacle or outside the
-//! bounds) print one line and exit with code 2.
+//! Errors (bad flags, a value outside its documented range — `docs/reliability.md` —, unknown
+//! algorithm, start or goal inside an obstacle or outside the bounds, `--evaluate` handling
+//! points outside the bounds, `--max-evals` below one population) print one line and exit with
+//! code 2. A budget that ends before the first iteration prints a warning on stderr.
 
 use std::process::ExitCode;
 use std::time::Duration;
@@ -16,6 +18,7 @@ use clap::Parser;
 use ipc_types::Point2;
 use node_runtime::BadInput;
 use node_runtime::cli::{WorldArgs, parse_vector};
+use node_runtime::ranges::{self, int, real};
 use planner::exact::shortest_path;
 use planner::optim::Budget;
 use planner::path::{PathEval, PathProblem};
@@ -31,16 +34,19 @@ struct Args {
     world: WorldArgs,
     #[command(flatten)]
     planner: PlannerFlags,
-    /// Wall-time budget (ms); the default when no budget is given is 100 ms.
-    #[arg(long, group = "budget", allow_hyphen_values = true)]
+    /// Wall-time budget (ms, 0.1 to 3600000); the default when no budget is given is 100 ms.
+    #[arg(long, group = "budget", value_parser = real(&ranges::BUDGET_MS), allow_hyphen_values = true)]
     budget_ms: Option<f64>,
-    /// Evaluation budget.
-    #[arg(long, group = "budget")]
+    /// Evaluation budget (at least --agents: the initial population alone costs one
+    /// evaluation per agent; at most 1e12). It is checked between iterations, so a run may
+    /// spend up to one iteration more (a few evaluations per agent).
+    #[arg(long, group = "budget", value_parser = int::<u64>(&ranges::MAX_EVALS))]
     max_evals: Option<u64>,
-    /// Iteration budget.
-    #[arg(long, group = "budget")]
+    /// Iteration budget (1 to 10000000).
+    #[arg(long, group = "budget", value_parser = int::<usize>(&ranges::MAX_ITERS))]
     max_iters: Option<usize>,
-    /// Evaluate this decision vector x1,..,xn,y1,..,yn instead of optimising.
+    /// Evaluate this decision vector x1,..,xn,y1,..,yn instead of optimising (2 × --handles
+    /// numbers, each inside the scenario's bounds).
     #[arg(long, value_parser = parse_decision, allow_hyphen_values = true)]
     evaluate: Option<Decision>,
     /// Print one JSON object instead of a human summary.
@@ -106,6 +112,18 @@ fn run(args: &Args) -> anyhow::Result<()> {
             )
             .into());
         }
+        let [lb, ub] = cfg.bounds;
+        if let Some((k, v)) = z.iter().enumerate().find(|(_, v)| !(lb..=ub).contains(*v)) {
+            return Err(BadInput::new(
+                "--evaluate",
+                format!(
+                    "number {} ({}) is outside the scenario's bounds [{lb}, {ub}] m",
+                    k + 1,
+                    ipc_types::ranges::num(*v)
+                ),
+            )
+            .into());
+        }
         let eval = problem.evaluate(z);
         let mut waypoints = Vec::new();
         problem.samples_into(z, &mut waypoints);
@@ -124,22 +142,44 @@ fn run(args: &Args) -> anyhow::Result<()> {
     let plan = planner
         .plan(&world, budget)
         .map_err(|e| BadInput::new("--scenario", e))?;
-    let out = plan_json(args, &scenario.name, &plan, exact);
+    let mut out = plan_json(args, &scenario.name, &plan, exact);
+    let too_small = plan.iterations == 0 && !plan.eval.collision_free;
+    out["budget_too_small"] = json!(too_small);
+    if too_small {
+        eprintln!(
+            "plan: warning: the budget ({}) was too small to plan: it ended after {} evaluations, \
+             before the first iteration, and the path is not collision-free",
+            budget_text(args),
+            plan.evals
+        );
+    }
     print(args.json, &out)
 }
 
+/// The budget the flags give (their ranges are checked by the value parsers).
 fn budget(args: &Args) -> Result<Budget, BadInput> {
     match (args.budget_ms, args.max_evals, args.max_iters) {
-        (Some(ms), _, _) if !(ms.is_finite() && ms > 0.0) => Err(BadInput::new(
-            "--budget-ms",
-            format!("must be > 0, got {ms}"),
-        )),
         (Some(ms), _, _) => Ok(Budget::Time(Duration::from_secs_f64(ms / 1e3))),
-        (_, Some(0), _) => Err(BadInput::new("--max-evals", "must be > 0")),
+        (_, Some(e), _) if e < args.planner.agents as u64 => Err(BadInput::new(
+            "--max-evals",
+            format!(
+                "{e} is below one population (--agents {}): the initial population alone costs \
+                 {} evaluations",
+                args.planner.agents, args.planner.agents
+            ),
+        )),
         (_, Some(e), _) => Ok(Budget::Evaluations(e)),
-        (_, _, Some(0)) => Err(BadInput::new("--max-iters", "must be > 0")),
         (_, _, Some(t)) => Ok(Budget::Iterations(t)),
         _ => Ok(Budget::Time(Duration::from_millis(100))),
+    }
+}
+
+fn budget_text(args: &Args) -> String {
+    match (args.budget_ms, args.max_evals, args.max_iters) {
+        (Some(ms), _, _) => format!("--budget-ms {ms}"),
+        (_, Some(e), _) => format!("--max-evals {e}"),
+        (_, _, Some(t)) => format!("--max-iters {t}"),
+        _ => "the default 100 ms".to_owned(),
     }
 }
 

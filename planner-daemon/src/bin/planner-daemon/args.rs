@@ -6,7 +6,8 @@ use std::time::Duration;
 use clap::Parser;
 use ipc_types::STATIC_PERIOD_S;
 use ipc_types::scenario::Scenario;
-use node_runtime::cli::{NodeArgs, range_parser};
+use node_runtime::cli::NodeArgs;
+use node_runtime::ranges::{self, int, real};
 use planner::optim::Budget;
 use planner::replan::{Model, ReplanConfig};
 use planner_daemon::flags::PlannerFlags;
@@ -25,12 +26,12 @@ pub struct Args {
     #[command(flatten)]
     pub planner: PlannerFlags,
     /// Wall-time budget per planning cycle (ms, 0.1 to 3600000).
-    #[arg(long, default_value_t = 50.0, value_parser = range_parser(0.1, 3_600_000.0), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 50.0, value_parser = real(&ranges::BUDGET_MS), allow_hyphen_values = true)]
     pub budget_ms: f64,
     /// Grow each obstacle by this many times its largest step between snapshots over the
     /// last 10 (at most 0.5 m), so a path still clears an obstacle that moves before the next
     /// path replaces it (0 to 10; 0: off).
-    #[arg(long, default_value_t = 1.5, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 1.5, value_parser = real(&ranges::MOTION_PERIODS), allow_hyphen_values = true)]
     pub motion_periods: f64,
     /// How obstacle regions are predicted: bound (around the snapshot position, growing at
     /// the snapshot's speed bound: safe whatever the obstacle does) or velocity (the centre
@@ -39,25 +40,26 @@ pub struct Args {
     pub prediction: Model,
     /// Path samples the robot reaches within this time are checked against the obstacles'
     /// predicted regions at their arrival times (s, 0 to 10; 0: the still-world cost).
-    #[arg(long, default_value_t = 0.6, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.6, value_parser = real(&ranges::HORIZON_S), allow_hyphen_values = true)]
     pub horizon_s: f64,
     /// Largest growth of a predicted region (m, 0 to 5).
-    #[arg(long, default_value_t = 0.5, value_parser = range_parser(0.0, 5.0), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.5, value_parser = real(&ranges::PREDICTION_CAP_M), allow_hyphen_values = true)]
     pub prediction_cap_m: f64,
     /// A standing robot (stopped, waiting, at its goal) evades when a predicted region
     /// reaches it within this horizon (s, 0 to 10; 0: never).
-    #[arg(long, default_value_t = 0.6, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.6, value_parser = real(&ranges::EVADE_HORIZON_S), allow_hyphen_values = true)]
     pub evade_horizon_s: f64,
     /// A standoff point keeps this much more than the clearance and the evasion reach from
     /// every obstacle (m, 0 to 5).
-    #[arg(long, default_value_t = 0.1, value_parser = range_parser(0.0, 5.0), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.1, value_parser = real(&ranges::STANDOFF_MARGIN_M), allow_hyphen_values = true)]
     pub standoff_margin_m: f64,
     /// Evaluations of the early path published when a snapshot cuts the current path (0 to
     /// 1000000; 0: no early paths).
-    #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(0..=1_000_000))]
+    #[arg(long, default_value_t = 300, value_parser = int::<u64>(&ranges::EARLY_EVALS))]
     pub early_evals: u64,
-    /// Obstacle periods without a snapshot before the last path is declared stale (>= 1).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Obstacle periods without a snapshot before the last path is declared stale (1 to
+    /// 1000000).
+    #[arg(long, default_value_t = 3, value_parser = int::<u32>(&ranges::PLANNER_STALE_PERIODS))]
     pub stale_periods: u32,
 }
 

@@ -10,7 +10,8 @@ use std::time::Duration;
 use clap::Parser;
 use ipc_types::scenario::Scenario;
 use ipc_types::{Point2, Pose2, STATIC_PERIOD_S};
-use node_runtime::cli::{NodeArgs, range_parser};
+use node_runtime::cli::NodeArgs;
+use node_runtime::ranges::{self, int, real};
 use robot_sim::{EncoderNoise, SimParams};
 
 /// Simulates the differential-drive robot: follows the latest planned path at a fixed
@@ -23,29 +24,30 @@ pub struct Args {
     #[command(flatten)]
     pub node: NodeArgs,
     /// Sampling time (ms, 1 to 1000): one integration step and one RobotState per tick.
-    #[arg(long, default_value_t = 20.0, value_parser = range_parser(1.0, 1000.0), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 20.0, value_parser = real(&ranges::DT_MS), allow_hyphen_values = true)]
     pub dt_ms: f64,
     /// Robot disc radius for the ground-truth collision judgement (m, 0 to 10).
-    #[arg(long, default_value_t = 0.2, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.2, value_parser = real(&ranges::ROBOT_RADIUS), allow_hyphen_values = true)]
     pub robot_radius: f64,
     /// The robot stops when the path is older than this many obstacle periods (0.001 to 1e6).
-    #[arg(long, default_value_t = 3.0, value_parser = range_parser(1e-3, 1e6), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 3.0, value_parser = real(&ranges::SIM_STALE_PERIODS), allow_hyphen_values = true)]
     pub stale_periods: f64,
     /// Obstacle period override (ms, 1 to 3600000; default: the scenario's period_s, or
     /// 200 ms for a static scenario); sets the path's maximum age with --stale-periods.
-    #[arg(long, value_parser = range_parser(1.0, 3_600_000.0), allow_hyphen_values = true)]
+    #[arg(long, value_parser = real(&ranges::PERIOD_MS), allow_hyphen_values = true)]
     pub period_ms: Option<f64>,
-    /// Wheel slip: relative std. dev. of each wheel's measured rotation per step (0 = off).
-    #[arg(long, default_value_t = 0.0, value_parser = range_parser(0.0, 1.0), allow_hyphen_values = true)]
+    /// Wheel slip: relative std. dev. of each wheel's measured rotation per step (0 to 1; 0 =
+    /// off).
+    #[arg(long, default_value_t = 0.0, value_parser = real(&ranges::SLIP), allow_hyphen_values = true)]
     pub slip: f64,
-    /// Encoder tick noise: std. dev. in ticks per wheel and step (0 = off).
-    #[arg(long, default_value_t = 0.0, value_parser = range_parser(0.0, 1e6), allow_hyphen_values = true)]
+    /// Encoder tick noise: std. dev. in ticks per wheel and step (0 to 1000000; 0 = off).
+    #[arg(long, default_value_t = 0.0, value_parser = real(&ranges::TICK_NOISE), allow_hyphen_values = true)]
     pub tick_noise: f64,
     /// Seed of the encoder noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Encoder ticks per wheel revolution (>= 1).
-    #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Encoder ticks per wheel revolution (1 to 1000000).
+    #[arg(long, default_value_t = 1024, value_parser = int::<u32>(&ranges::TICKS_PER_REV))]
     pub ticks_per_rev: u32,
 }
 

@@ -63,6 +63,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     );
     info!("stopped: {}", StopReason::WaitingForPath.describe());
     let mut driver = Driver::new(sim, cfg.dt.as_secs_f64());
+    driver.bounds = [cfg.scenario.lb, cfg.scenario.ub];
     driver.tick(&ports);
     // epoll_wait also fails with EINTR when the process is stopped and continued
     // (SIGSTOP/SIGTSTP, then SIGCONT), which iceoryx2 reports as `Interrupt`: wait again. A
@@ -152,6 +153,8 @@ struct Driver {
     sim: Sim,
     dt_s: f64,
     checks: Checks,
+    /// The scenario's bounds: a goal outside is rejected.
+    bounds: [f64; 2],
     published: u64,
     send_errors: u64,
     collisions: u32,
@@ -164,6 +167,7 @@ impl Driver {
             sim,
             dt_s,
             checks: Checks::default(),
+            bounds: [f64::NEG_INFINITY, f64::INFINITY],
             published: 0,
             send_errors: 0,
             collisions: 0,
@@ -228,8 +232,8 @@ impl Driver {
 
     fn take_goal(&mut self, ports: &Ports) {
         let checks = &mut self.checks;
-        let Some(goal) =
-            (ports.goals.drain_latest()).and_then(|m| checks.admit(Source::Goal, m, now_ns()))
+        let bounds = self.bounds;
+        let Some(goal) = (ports.goals.drain_latest()).and_then(|m| checks.admit_goal(m, bounds))
         else {
             return;
         };
@@ -305,6 +309,17 @@ struct Checks {
 }
 
 impl Checks {
+    /// [`Checks::admit`] for a goal, which must also lie inside the scenario's bounds (a goal
+    /// outside is rejected before its sequence counts: the last good goal stays).
+    fn admit_goal(&mut self, goal: Goal, bounds: [f64; 2]) -> Option<Goal> {
+        let now = now_ns();
+        if let Err(e) = goal.validate_within(now, bounds) {
+            self.rejections.record(Source::Goal, &e);
+            return None;
+        }
+        self.admit(Source::Goal, goal, now)
+    }
+
     /// Validates `msg` and checks its sequence; a rejection is recorded and gives `None`.
     fn admit<T: Message>(&mut self, source: Source, msg: T, now: u64) -> Option<T> {
         let tracker = &mut self.trackers[source as usize];
@@ -342,6 +357,17 @@ mod tests {
 
     fn goal(seq: u64, stamp_ns: u64, x: f64) -> Goal {
         Goal::new(Header { seq, stamp_ns }, Point2::new(x, 0.0))
+    }
+
+    #[test]
+    fn a_goal_outside_the_bounds_is_rejected_before_its_seq_counts() {
+        let mut sut = Checks::default();
+        let bounds = [-10.0, 10.0];
+        assert!(sut.admit_goal(goal(1, 10, 1e9), bounds).is_none());
+        assert!(sut.admit_goal(goal(1, 10, 11.0), bounds).is_none());
+        let counts = sut.rejections.counts[Source::Goal as usize];
+        assert_eq!(counts[MessageErrorKind::OutOfRange as usize], 2);
+        assert!(sut.admit_goal(goal(1, 10, 9.0), bounds).is_some());
     }
 
     #[test]
