@@ -53,9 +53,13 @@ impl Goal {
     /// scenario's `bounds`): what the planner and the simulator accept. A goal outside is an
     /// [`MessageError::OutOfRange`] naming the coordinate, the value and the bounds.
     pub fn validate_within(&self, now_ns: u64, [lb, ub]: [f64; 2]) -> Result<(), MessageError> {
-        self.validate(now_ns)?;
-        message::in_range("goal.x", 0, self.x, lb, ub)?;
-        message::in_range("goal.y", 0, self.y, lb, ub)
+        // The bounds first (they name the receiver's world), for finite coordinates (a NaN
+        // stays a `NonFinite`).
+        if self.x.is_finite() && self.y.is_finite() {
+            message::in_range("goal.x", 0, self.x, lb, ub)?;
+            message::in_range("goal.y", 0, self.y, lb, ub)?;
+        }
+        self.validate(now_ns)
     }
 
     /// The goal position.

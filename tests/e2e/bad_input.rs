@@ -1,13 +1,16 @@
-//! Bad scenario files and out-of-range flags, given to the real binaries: each exits with
-//! its documented code (the daemons 1 for a bad scenario file — a start-up failure —, the
-//! tools `plan`, `launch` and `montecarlo` 2; every binary 2 for a bad flag) and prints ONE
-//! line on stderr naming the file, key and value, or the flag and why. Nothing panics.
+//! Bad scenario files and out-of-range flags, given to the real binaries: each exits 2 (bad
+//! input, the daemons' start-up input included) and prints ONE line on stderr naming the
+//! file, key and value, or the flag and why. Nothing panics. Every row of the range tables
+//! (`node_runtime::ranges::FLAGS`, `ipc_types::ranges::SCENARIO`, docs/reliability.md) is run
+//! against the binaries that take it, and every flag of their `--help` has a row.
 
 use std::io::Read;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use ipc_types::ranges::{self as key_ranges, SCENARIO};
+use node_runtime::ranges::{self, FLAGS, UNRANGED, sample_arg};
 use tools::proc::{bin, unique_name};
 
 use crate::support::{TempDir, exclusive, scenario};
@@ -127,6 +130,12 @@ fn bad_files() -> Vec<BadFile> {
             "65 entries",
         ),
         case(
+            "tiny_period",
+            format!("{BASE}[dynamics]\nperiod_s = 1e-9\nradius = 2.0\nmax_step = 0.1\n"),
+            "dynamics.period_s",
+            "1e-9",
+        ),
+        case(
             "zero_period",
             format!("{BASE}[dynamics]\nperiod_s = 0.0\nradius = 2.0\nmax_step = 0.1\n"),
             "dynamics.period_s",
@@ -221,7 +230,7 @@ fn bad_scenario_files_are_rejected_naming_file_key_and_value() {
         !Path::new(out).exists(),
         "montecarlo wrote output for a bad scenario"
     );
-    println!("FIGURE bad scenario files: {checked} runs (12 files x 6 binaries), each one line");
+    println!("FIGURE bad scenario files: {checked} runs (13 files x 6 binaries), each one line");
 }
 
 #[test]
@@ -283,4 +292,198 @@ fn out_of_range_flags_exit_2_with_one_line_naming_the_flag() {
         "FIGURE bad flags: {} cases, each exit 2 and one line",
         cases.len()
     );
+}
+
+/// The binary's arguments for a flag sample: the scenario (the dynamic one where the flag
+/// needs motion), a private namespace for the daemons, and the flag.
+fn flag_args<'a>(name: &str, flag: &'a str, value: &'a str, ns: &'a str) -> Vec<String> {
+    let file = if flag == "--max-step" {
+        "paper-dynamic.toml"
+    } else {
+        "paper-static.toml"
+    };
+    let mut args = vec![
+        "--scenario".to_owned(),
+        scenario(file).to_str().expect("utf-8 path").to_owned(),
+    ];
+    if name != "plan" {
+        args.extend(["--namespace".to_owned(), ns.to_owned()]);
+    }
+    args.extend([flag.to_owned(), value.to_owned()]);
+    args
+}
+
+#[test]
+fn bad_input_every_flag_range_row_exits_2_naming_flag_and_value() {
+    let ns = unique_name("e2e_flagrows");
+    let _machine = exclusive();
+    let mut runs = 0;
+    for f in FLAGS {
+        let samples = f.range.out_of_range_samples();
+        assert!(
+            !samples.is_empty(),
+            "{}: no out-of-range sample",
+            f.range.input
+        );
+        for v in samples {
+            let value = sample_arg(f, v);
+            let number = key_ranges::num(v);
+            for name in f.bins {
+                let args = flag_args(name, f.range.input, &value, &ns);
+                let args: Vec<&str> = args.iter().map(String::as_str).collect();
+                let what = format!("{name} {} {value}", f.range.input);
+                let line = one_line(&what, &run(name, &args), 2);
+                assert!(
+                    line.starts_with(&format!("{name}: error: ")),
+                    "{what}: {line}"
+                );
+                assert!(
+                    line.contains(f.range.input),
+                    "{what}: flag not named: {line}"
+                );
+                assert!(line.contains(&number), "{what}: value not named: {line}");
+                runs += 1;
+            }
+        }
+    }
+    println!(
+        "FIGURE flag range rows: {} rows, {runs} runs, each exit 2 and one line",
+        FLAGS.len()
+    );
+}
+
+#[test]
+fn bad_input_every_flag_in_help_has_a_documented_range() {
+    for name in ranges::BINARIES {
+        let out = Command::new(bin(name))
+            .arg("--help")
+            .output()
+            .expect("run --help");
+        assert!(out.status.success(), "{name} --help");
+        let help = String::from_utf8_lossy(&out.stdout);
+        let flags: Vec<&str> = help
+            .lines()
+            .map(str::trim_start)
+            .filter_map(|l| l.strip_prefix("-h, ").or(Some(l)))
+            .filter_map(|l| l.strip_prefix("-V, ").or(Some(l)))
+            .filter(|l| l.starts_with("--"))
+            .filter_map(|l| l.split([' ', '=', '<']).next())
+            .collect();
+        assert!(flags.len() >= 5, "{name}: {help}");
+        for flag in flags {
+            let ranged = FLAGS
+                .iter()
+                .any(|f| f.range.input == flag && f.bins.contains(name));
+            let unranged = UNRANGED.iter().any(|(u, _)| *u == flag);
+            assert!(
+                ranged || unranged,
+                "{name} {flag}: no row in node_runtime::ranges (FLAGS or UNRANGED)"
+            );
+        }
+    }
+}
+
+/// A scenario file with `key` set to `v`, made from [`BASE`] (with dynamics).
+fn scenario_with(key: &str, v: f64) -> String {
+    let base = format!("{BASE}[dynamics]\nperiod_s = 0.2\nradius = 2.0\nmax_step = 0.1\n");
+    let n = |v: f64| format!("{v:?}");
+    let set = |start: &str, line: String| {
+        let old = base
+            .lines()
+            .find(|l| l.starts_with(start))
+            .unwrap_or_else(|| panic!("{start}"));
+        format!("\n{base}").replacen(&format!("\n{old}\n"), &format!("\n{line}\n"), 1)[1..]
+            .to_owned()
+    };
+    match key {
+        "name" => set(
+            "name",
+            format!("name = {:?}", "n".repeat(v.max(0.0) as usize)),
+        ),
+        "bounds" if v < 0.0 => set("bounds", format!("bounds = [{}, 10.0]", n(v))),
+        "bounds" => set("bounds", format!("bounds = [-10.0, {}]", n(v))),
+        "start" => set("start ", format!("start = [{}, 2.0]", n(v))),
+        "goal" => set("goal ", format!("goal = [{}, 6.0]", n(v))),
+        "start_heading" | "start_jitter" | "goal_jitter" => {
+            set(&format!("{key} "), format!("{key} = {}", n(v)))
+        }
+        "obstacles" => {
+            let one = "[[obstacles]]\nx = -9.0\ny = -9.0\nr = 0.1\n";
+            format!("{base}{}", one.repeat(v as usize - 1))
+        }
+        "obstacles[i].x" => set("x =", format!("x = {}", n(v))),
+        "obstacles[i].y" => set("y =", format!("y = {}", n(v))),
+        "obstacles[i].r" => set("r =", format!("r = {}", n(v))),
+        "dynamics.period_s" => set("period_s", format!("period_s = {}", n(v))),
+        "dynamics.radius" => set("radius", format!("radius = {}", n(v))),
+        "dynamics.max_step" => set("max_step", format!("max_step = {}", n(v))),
+        other => panic!("no e2e case for the documented scenario key `{other}`"),
+    }
+}
+
+#[test]
+fn bad_input_every_scenario_range_row_exits_2_in_every_daemon_and_plan() {
+    let dir = TempDir::new("e2e_keyrows");
+    let ns = unique_name("e2e_keyrows");
+    let _machine = exclusive();
+    let mut runs = 0;
+    for row in SCENARIO {
+        let samples = row.out_of_range_samples();
+        assert!(!samples.is_empty(), "{}", row.input);
+        for (k, v) in samples.into_iter().enumerate() {
+            let name = format!("{}_{k}.toml", row.input.replace(['[', ']', '.'], "_"));
+            let path = dir.write(&name, &scenario_with(row.input, v));
+            let file = path.to_str().expect("utf-8 path");
+            let key = format!("`{}`", row.input.replace("[i]", "[0]"));
+            for bin_name in ranges::BINARIES {
+                let mut args = vec!["--scenario", file];
+                if *bin_name != "plan" {
+                    args.extend(["--namespace", &ns]);
+                }
+                let what = format!("{bin_name} with {} = {v}", row.input);
+                let line = one_line(&what, &run(bin_name, &args), 2);
+                assert!(line.contains(file) && line.contains(&key), "{what}: {line}");
+                runs += 1;
+            }
+        }
+    }
+    println!(
+        "FIGURE scenario range rows: {} keys, {runs} runs, each exit 2",
+        SCENARIO.len()
+    );
+}
+
+/// The five holes of issue 15 that `plan` had, by name.
+#[test]
+fn bad_input_plan_rejects_the_absurd_values_of_issue_15() {
+    let file = scenario("paper-static.toml");
+    let file = file.to_str().expect("utf-8 path");
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["--evaluate", "1e308,1e308,1e308,1e308,1e308,1e308"],
+            "bounds",
+        ),
+        (&["--agents", "100000000", "--max-iters", "1"], "[4, 10000]"),
+        (&["--max-evals", "1"], "below one population"),
+        (&["--budget-ms", "0.0001"], "[0.1, 3600000] ms"),
+    ];
+    for (flags, needle) in cases {
+        let mut args = vec!["--scenario", file];
+        args.extend_from_slice(flags);
+        let what = format!("plan {flags:?}");
+        let line = one_line(&what, &run("plan", &args), 2);
+        assert!(
+            line.contains(flags[0]) && line.contains(needle),
+            "{what}: {line}"
+        );
+    }
+    // The smallest budget plans (exit 0) but says it was too small.
+    let ran = run(
+        "plan",
+        &["--scenario", file, "--budget-ms", "0.1", "--json"],
+    );
+    assert_eq!(ran.code, Some(0), "{}", ran.stderr);
+    if !ran.stderr.is_empty() {
+        assert!(ran.stderr.contains("too small to plan"), "{}", ran.stderr);
+    }
 }

@@ -8,8 +8,8 @@ use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
 use ipc_types::{
-    ALGORITHM_HHO_AVOA, Disc, Header, Message, ObstacleSnapshot, PATH_OK, PlannedPath, Point2,
-    ROBOT_STOPPED_STALE, now_ns,
+    ALGORITHM_HHO_AVOA, Disc, Goal, Header, Message, ObstacleSnapshot, PATH_OK, PlannedPath,
+    Point2, ROBOT_STOPPED_STALE, now_ns,
 };
 use node_runtime::transport::{Topic, iceoryx_config, open_node};
 use tools::observer::{ObserverConfig, observe};
@@ -393,4 +393,80 @@ fn simulator_rejects_bad_paths_once_per_kind_and_is_not_driven_by_them() {
         "stopped {stale_after_s:.3} s after"
     );
     assert_once_per_kind("robot-sim", &out, &bad);
+}
+
+/// issue 15: a goal outside the scenario's bounds (x = 10⁹, a goal in millimetres; then one just
+/// outside) is rejected by the planner and the simulator — one WARN of kind `out_of_range`
+/// each, the second at DEBUG, no "new goal" — and the last good goal is kept: a good goal
+/// afterwards (same seq as the rejected one) is accepted at once.
+#[test]
+fn bad_messages_goal_outside_the_bounds_is_rejected_by_planner_and_simulator() {
+    let dir = TempDir::new("e2e_badgoal");
+    let cfg = field(&dir, "e2e_badgoal");
+    let _machine = exclusive();
+    let mut planner = start_daemon(&cfg, PLANNER, "info,planner_daemon=debug");
+    let mut sim = start_daemon(&cfg, SIM, "info,robot_sim=debug");
+    let config = iceoryx_config(cfg.prefix.as_deref()).expect("config");
+    let node = open_node("bad-goals", &config).expect("node");
+    let goals = Topic::<Goal>::open(&node, &cfg.namespace).expect("topic");
+    let out_of_range = |l: &str| is_reject(l) && l.contains("kind=\"out_of_range\"");
+    let mut failure = None;
+    for (i, x) in [1e9, 10.5].into_iter().enumerate() {
+        let goal = Goal::new(
+            Header {
+                seq: 1,
+                stamp_ns: now_ns(),
+            },
+            Point2::new(x, 0.0),
+        );
+        if let Err(e) = goals.send(&goal) {
+            failure = Some(format!("send: {e}"));
+            break;
+        }
+        for d in [&planner, &sim] {
+            if d.wait_for_lines(out_of_range, i + 1, Duration::from_secs(3)) < i + 1 {
+                failure = Some(format!("{} did not reject the goal at x = {x}", d.name()));
+            }
+        }
+    }
+    let good = Goal::new(
+        Header {
+            seq: 1,
+            stamp_ns: now_ns(),
+        },
+        Point2::new(3.0, 1.0),
+    );
+    goals.send(&good).expect("send the good goal");
+    let planner_took = planner.wait_for_line("new goal", Duration::from_secs(3));
+    let sim_took = sim.wait_for_line("new goal: new trip", Duration::from_secs(3));
+    let alive = planner.try_status().is_none() && sim.try_status().is_none();
+    let exits = [
+        describe(planner.terminate(Duration::from_secs(5))),
+        describe(sim.terminate(Duration::from_secs(5))),
+    ];
+    let (p_out, s_out) = (planner.output(), sim.output());
+    assert_eq!(failure, None, "{p_out:#?}\n{s_out:#?}");
+    assert!(alive, "a daemon exited: {p_out:?} {s_out:?}");
+    assert_eq!(exits, ["exit 0", "exit 0"]);
+    for (name, out) in [("planner-daemon", &p_out), ("robot-sim", &s_out)] {
+        let (warns, all) = reject_lines(out, "out_of_range");
+        assert_eq!((warns, all), (1, 2), "{name}: {out:#?}");
+        let warn = out
+            .iter()
+            .find(|l| out_of_range(l) && l.contains(" WARN "))
+            .expect("the WARN line");
+        assert!(
+            warn.contains("1000000000") && warn.contains("[-10, 10]"),
+            "{warn}"
+        );
+        let new_goals: Vec<_> = out.iter().filter(|l| l.contains("new goal")).collect();
+        assert_eq!(
+            new_goals.len(),
+            1,
+            "{name}: only the good goal: {new_goals:?}"
+        );
+        assert!(new_goals[0].contains('3'), "{new_goals:?}");
+    }
+    assert!(planner_took && sim_took, "the good goal was not taken");
+    println!("FIGURE out-of-bounds goals: 2 sent, each daemon 1 WARN + 1 DEBUG, good goal taken");
 }
