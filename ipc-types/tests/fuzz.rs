@@ -2,12 +2,15 @@
 //! (`Scenario::parse` never panics, what it accepts obeys every rule, what it rejects is one
 //! line naming the file), random messages with arbitrary field values (NaN, ±inf, huge counts)
 //! into every `validate` (never panics, accepts nothing a receiver would read as NaN or out
-//! of range), and random header streams into `SeqTracker`.
+//! of range), well-formed but out-of-range values (beyond every documented range of
+//! `ipc_types::ranges`) into the loader and `validate`, and random header streams into
+//! `SeqTracker`.
 //!
 //! Complements `src/scenario/tests.rs` (random strings, mutations of one valid file) and the
 //! per-message unit tests (one hand-made case per rule).
 
 use ipc_types::obstacles::OBSTACLES_KNOWN_FLAGS;
+use ipc_types::ranges::{self, MESSAGES, SCENARIO, WORLD_LIMIT_M};
 use ipc_types::robot_state::ROBOT_KNOWN_STATUS;
 use ipc_types::{
     FUTURE_TOLERANCE_NS, Goal, Header, MAX_OBSTACLES, MAX_SPEED_BOUND_MPS, MAX_WAYPOINTS, Message,
@@ -36,9 +39,26 @@ fn hostile() -> impl Strategy<Value = f64> {
     ]
 }
 
-/// Ordinary numbers, sometimes hostile ones.
+/// Well-formed numbers outside some documented range (issue 15): beyond the world limit, tiny
+/// periods, the out-of-range samples of every table row, just outside a bound.
+fn out_of_range() -> impl Strategy<Value = f64> {
+    let samples: Vec<f64> = SCENARIO
+        .iter()
+        .chain(MESSAGES)
+        .flat_map(|r| r.out_of_range_samples())
+        .collect();
+    prop_oneof![
+        prop::sample::select(samples),
+        WORLD_LIMIT_M..1e12f64,
+        -1e12..-WORLD_LIMIT_M,
+        1e-12..1e-3f64,
+        3600.0..1e7f64,
+    ]
+}
+
+/// Ordinary numbers, sometimes hostile or out-of-range ones.
 fn number() -> impl Strategy<Value = f64> {
-    prop_oneof![8 => -20.0..20.0f64, 1 => hostile()]
+    prop_oneof![8 => -20.0..20.0f64, 1 => hostile(), 1 => out_of_range()]
 }
 
 /// A few `(index, field, value)` corruptions of an array of `len` entries of `fields` numbers
@@ -289,6 +309,28 @@ fn check_parse(text: &str) -> Result<(), TestCaseError> {
             if let Some(d) = s.dynamics {
                 prop_assert!(finite(&[d.period_s, d.radius, d.max_step]));
                 prop_assert!(d.period_s > 0.0 && d.radius > 0.0 && d.max_step >= 0.0);
+                for (key, v) in [
+                    ("dynamics.period_s", d.period_s),
+                    ("dynamics.radius", d.radius),
+                    ("dynamics.max_step", d.max_step),
+                ] {
+                    prop_assert!(ranges::scenario(key).contains(v), "{} = {}", key, v);
+                }
+                prop_assert!(d.max_step.min(2.0 * d.radius) / d.period_s <= MAX_SPEED_BOUND_MPS);
+            }
+            // Every accepted value lies in its documented range.
+            for (key, v) in [
+                ("bounds", s.lb),
+                ("bounds", s.ub),
+                ("start_heading", s.start_heading),
+                ("start_jitter", s.start_jitter),
+                ("goal_jitter", s.goal_jitter),
+            ] {
+                prop_assert!(ranges::scenario(key).contains(v), "{} = {}", key, v);
+            }
+            for o in &s.obstacles {
+                prop_assert!(ranges::scenario("obstacles[i].r").contains(o.r));
+                prop_assert!(o.x.abs() <= WORLD_LIMIT_M && o.y.abs() <= WORLD_LIMIT_M);
             }
         }
         Err(e) => {
@@ -332,7 +374,10 @@ proptest! {
             }
             for d in m.discs() {
                 prop_assert!(finite(&[d.x, d.y, d.r]) && d.r > 0.0);
+                prop_assert!(d.x.abs() <= WORLD_LIMIT_M && d.y.abs() <= WORLD_LIMIT_M);
+                prop_assert!(d.r <= WORLD_LIMIT_M);
             }
+            prop_assert!(m.period_s <= 3600.0);
         }
     }
 
@@ -347,6 +392,7 @@ proptest! {
             prop_assert!(not_nan(&[m.cost, m.length_m, m.duration_s, m.min_clearance_m]));
             prop_assert!(m.cost >= 0.0 && m.length_m >= 0.0 && m.duration_s >= 0.0);
             prop_assert!(m.points().all(|p: Point2| finite(&[p.x, p.y])));
+            prop_assert!(m.points().all(|p| p.x.abs() <= WORLD_LIMIT_M && p.y.abs() <= WORLD_LIMIT_M));
             prop_assert!(!path_is_followable(m.status) || m.count >= 2);
         }
     }
@@ -369,7 +415,36 @@ proptest! {
         let m = Goal::new(h, Point2::new(x, y));
         if m.validate(NOW).is_ok() {
             prop_assert!(finite(&[x, y]) && h.stamp_ns <= NOW + FUTURE_TOLERANCE_NS);
+            prop_assert!(x.abs() <= WORLD_LIMIT_M && y.abs() <= WORLD_LIMIT_M);
         }
+        // Inside the receiver's bounds, or rejected (issue 15: a goal at x = 1e9).
+        if m.validate_within(NOW, [-10.0, 10.0]).is_ok() {
+            prop_assert!((-10.0..=10.0).contains(&x) && (-10.0..=10.0).contains(&y));
+        }
+    }
+
+    #[test]
+    fn a_well_formed_value_outside_its_range_is_rejected_naming_the_key(
+        row in 0..SCENARIO.len(),
+        outside in prop_oneof![Just(-1.0), Just(1.0)],
+        excess in prop_oneof![1e-9..1e-3f64, 1e-3..1.0f64, 1.0..1e9f64],
+    ) {
+        let r = &SCENARIO[row];
+        // A number just or far beyond one bound (skipping an infinite or non-negative-integer one).
+        let v = if outside < 0.0 && r.lo_open {
+            r.lo
+        } else if outside < 0.0 {
+            r.lo - excess * r.lo.abs().max(1.0)
+        } else {
+            r.hi + excess * r.hi.abs().max(1.0)
+        };
+        prop_assume!(v.is_finite() && !r.contains(v));
+        prop_assume!(!matches!(r.input, "name" | "obstacles") || v >= 0.0);
+        let Some(text) = with_key(r.input, v) else { return Ok(()); };
+        let e = Scenario::parse(&text, FILE).expect_err("out of range accepted");
+        let key = r.input.replace("[i]", "[0]");
+        prop_assert_eq!(e.key(), Some(key.as_str()), "{}", e);
+        prop_assert!(!e.to_string().contains('\n'));
     }
 
     #[test]
@@ -393,6 +468,37 @@ proptest! {
             }
         }
     }
+}
+
+/// A valid dynamic scenario with one obstacle, `key` set to `v` (None: no number form).
+fn with_key(key: &str, v: f64) -> Option<String> {
+    let base = format!(
+        "{HEAD}[[obstacles]]\nx = 2.5\ny = 0.0\nr = 1.0\n[dynamics]\nperiod_s = 0.2\nradius = 2.0\nmax_step = 0.1\n"
+    );
+    let line = match key {
+        "name" => {
+            let n = v.round();
+            if !(0.0..=4096.0).contains(&n) || ranges::scenario("name").contains(n) {
+                return None;
+            }
+            ("name", format!("name = {:?}", "n".repeat(n as usize)))
+        }
+        "bounds" if v < 0.0 => ("bounds", format!("bounds = [{v:?}, 10.0]")),
+        "bounds" => ("bounds", format!("bounds = [-10.0, {v:?}]")),
+        "start" => ("start", format!("start = [{v:?}, 0.0]")),
+        "goal" => ("goal", format!("goal = [{v:?}, 5.0]")),
+        "obstacles" => return None,
+        k => {
+            let short = k.rsplit('.').next().unwrap_or(k);
+            (short, format!("{short} = {v:?}"))
+        }
+    };
+    let (start, new) = line;
+    let old = base
+        .lines()
+        .find(|l| l.starts_with(&format!("{start} =")))?;
+    let text = format!("\n{base}").replacen(&format!("\n{old}\n"), &format!("\n{new}\n"), 1);
+    Some(text[1..].to_owned())
 }
 
 /// The share of `n` values drawn from `strategy` that `accepted` says yes to.
