@@ -209,8 +209,8 @@ pub const SCENARIO: &[Range] = &[
         "start_heading",
         "rad",
         Kind::Real,
-        -6.2832,
-        6.2832,
+        -core::f64::consts::TAU,
+        core::f64::consts::TAU,
         "one turn either way; larger is a value in degrees",
     ),
     Range::new(

@@ -98,7 +98,7 @@ fn every_scenario_range_is_enforced_by_the_loader() {
     for (key, v) in [
         ("dynamics.period_s", 2e-3),
         ("dynamics.period_s", 3600.0),
-        ("start_heading", -6.2832),
+        ("start_heading", -std::f64::consts::TAU),
         ("name", 64.0),
     ] {
         let text = scenario_with(key, v).expect("case");
