@@ -203,6 +203,17 @@ pub const STANDOFF_MARGIN_M: Flag = flag(
         "extra distance of a standoff point",
     ),
 );
+/// `planner-daemon --lookahead-s`.
+pub const LOOKAHEAD_S: Flag = flag(
+    &["planner-daemon"],
+    r(
+        "--lookahead-s",
+        "s",
+        0.0,
+        20.0,
+        "track of a steady obstacle planned around; 0 off",
+    ),
+);
 /// `planner-daemon --early-evals`.
 pub const EARLY_EVALS: Flag = flag(
     &["planner-daemon"],
@@ -337,6 +348,7 @@ pub const FLAGS: &[Flag] = &[
     PREDICTION_CAP_M,
     EVADE_HORIZON_S,
     STANDOFF_MARGIN_M,
+    LOOKAHEAD_S,
     EARLY_EVALS,
     PLANNER_STALE_PERIODS,
     DT_MS,

@@ -29,7 +29,10 @@ use crate::record::{RecordConfig, Recorder};
 use crate::system::{System, SystemConfig};
 use figures::Figures;
 use procfs::{Usage, clock_ticks_per_s};
-use report::{Counts, DaemonReport, Dist, Hops, LatencySeries, RunInfo, ShmReport};
+use report::{
+    ContactReport, Counts, DaemonReport, Dist, Hops, LatencySeries, RunInfo, ShmReport,
+    by_status_names,
+};
 pub use report::{Report, Thresholds};
 use shm::Census;
 use trips::{Action, Trips};
@@ -176,6 +179,17 @@ impl Soak {
     }
 }
 
+/// `path` relative to the working directory when it is under it (reports that are committed
+/// carry no machine paths), else as it is.
+fn shown(path: &Path) -> String {
+    std::env::current_dir()
+        .ok()
+        .and_then(|cwd| path.strip_prefix(cwd).ok())
+        .unwrap_or(path)
+        .display()
+        .to_string()
+}
+
 /// Runs the soak and returns what it measured (start-up failures are errors; a crash
 /// during the soak is a [`Report`] with a failure).
 pub fn run(cfg: &SoakConfig) -> Result<Report> {
@@ -187,7 +201,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
             out: out.clone(),
             duration: None,
             source: "soak".into(),
-            scenario: Some(cfg.system.scenario.display().to_string()),
+            scenario: Some(shown(&cfg.system.scenario)),
         })?),
         None => None,
     };
@@ -289,7 +303,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
         0
     };
     let info = RunInfo {
-        scenario: cfg.system.scenario.display().to_string(),
+        scenario: shown(&cfg.system.scenario),
         namespace: cfg.system.namespace.clone(),
         prefix: prefix.clone(),
         duration_s: cfg.duration.as_secs_f64(),
@@ -328,6 +342,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
     let mut report = Report {
         run: info,
         latency_ms: Dist::of(&f.latency_us, "ms", 1e-3),
+        early_latency_ms: Dist::of(&f.early_latency_us, "ms", 1e-3),
         planning_ms: Dist::of(&f.planning_us, "ms", 1e-3),
         overrun_ms: Dist::of(&f.overrun_us, "ms", 1e-3),
         hop_us: Hops {
@@ -351,12 +366,21 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
             stale_max_behind: f.stale_max_behind,
             overruns: f.overruns,
             paths_not_ok: f.paths_not_ok,
+            paths_not_ok_pct: if f.paths == 0 {
+                0.0
+            } else {
+                100.0 * f.paths_not_ok as f64 / f.paths as f64
+            },
+            paths_by_status: by_status_names(&f.by_status),
+            early_paths: f.early_paths,
+            early_by_status: by_status_names(&f.early_by_status),
             rejected: record.rejected,
             stop_events: record.stop_events,
             stops_stale: record.stops_by_cause[0],
             stops_unsafe: record.stops_by_cause[1],
             stops_no_path: record.stops_by_cause[2],
             collisions: last.map_or(0, |s| s.collisions),
+            contacts: record.contacts.iter().map(ContactReport::from).collect(),
             min_clearance_m: last.map_or(f64::NAN, |s| s.min_clearance_m),
             states: record.states,
             trips: soak.trips.stats().clone(),
