@@ -9,6 +9,7 @@
 //! - [`replan`]: the [`Replanner`]: what the planner daemon knows and decides between
 //!   wake-ups (last good inputs, whether to plan, the deadline policy, the motion margin,
 //!   which message to publish). The daemon and the dynamic Monte Carlo study both drive it.
+//! - [`worlds`]: seeded random worlds for benchmarks and property tests.
 //!
 //! Nothing in this crate logs, touches iceoryx2 or parses a command line (it depends on no
 //! such crate; `.ci/run` also greps for it). Only the optimizer driver and the planner read
@@ -19,6 +20,7 @@ pub mod optim;
 pub mod path;
 pub mod plan;
 pub mod replan;
+pub mod worlds;
 
 pub use plan::{Plan, PlanError, Planner, PlannerConfig, RefinedOptions, Variant, World};
 pub use replan::Replanner;

@@ -8,10 +8,12 @@
 //! - [`montecarlo`]: configuration, static and dynamic trials, the runner, records, summaries,
 //!   the report and its figures;
 //! - [`stats`]: the Wilcoxon rank-sum test as MATLAB's `ranksum` (SPEC §7);
-//! - [`plots`]: the SVG figures (paths, convergence, box plots, mean ± std).
+//! - [`plots`]: the SVG figures (paths, convergence, box plots, mean ± std);
+//! - [`worlds`]: the random-world benchmark (issue 12).
 
 pub mod closed_loop;
 pub mod montecarlo;
 pub mod plots;
 pub mod stats;
 pub mod trial;
+pub mod worlds;

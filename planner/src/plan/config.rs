@@ -96,6 +96,20 @@ impl Default for RefinedOptions {
     }
 }
 
+/// How many handling points a planning call uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Handles {
+    /// Always `path.handles` (the paper variant always uses this).
+    #[default]
+    Fixed,
+    /// The refined variant chooses n from the world (see `super::handles`), from
+    /// `path.handles` up to `max`.
+    Auto {
+        /// The largest n chosen.
+        max: usize,
+    },
+}
+
 /// Everything that configures a [`super::Planner`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlannerConfig {
@@ -113,6 +127,8 @@ pub struct PlannerConfig {
     pub warm_start: bool,
     /// The refined variant's additions (ignored by the paper variant).
     pub refined: RefinedOptions,
+    /// Fixed or automatic handling points (the paper variant always uses `path.handles`).
+    pub handles: Handles,
 }
 
 impl Default for PlannerConfig {
@@ -125,6 +141,7 @@ impl Default for PlannerConfig {
             bounds: [-10.0, 10.0],
             warm_start: true,
             refined: RefinedOptions::default(),
+            handles: Handles::Fixed,
         }
     }
 }

@@ -17,7 +17,9 @@
 //! never touches IPC.
 
 mod config;
+pub mod handles;
 mod polish;
+pub mod safe;
 mod seeds;
 
 use std::time::Duration;
@@ -25,7 +27,8 @@ use std::time::Duration;
 use ipc_types::{Disc, Point2};
 use rand::SeedableRng;
 
-pub use config::{PlannerConfig, RefinedOptions, Variant};
+pub use config::{Handles, PlannerConfig, RefinedOptions, Variant};
+pub use safe::Shortfall;
 pub use seeds::ALTERNATIVES_MAX_OBSTACLES;
 
 use crate::exact::ExactSolver;
@@ -33,7 +36,7 @@ use crate::optim::cma::CmaScratch;
 use crate::optim::{
     Allowance, Budget, Clock, ConvergencePoint, Init, Optimizer, Rng, build, minimize_within,
 };
-use crate::path::{Motion, PathError, PathEval, PathProblem, SmoothCost};
+use crate::path::{Motion, PathError, PathEval, PathParams, PathProblem, SmoothCost};
 
 /// What one planning call sees.
 #[derive(Debug, Clone, Copy)]
@@ -65,6 +68,15 @@ pub struct Plan {
     pub elapsed: Duration,
     /// `(elapsed_ms, evals, best_cost)` once per iteration, plus the refinement's end point.
     pub convergence: Vec<ConvergencePoint>,
+    /// Why the answer is not collision-free (`None` when it is).
+    pub shortfall: Option<Shortfall>,
+}
+
+impl Plan {
+    /// Handling points of the answer (`z.len() / 2`; 0 for a straight segment).
+    pub fn handles(&self) -> usize {
+        self.z.len() / 2
+    }
 }
 
 /// Why a planning call could not run.
@@ -86,6 +98,8 @@ pub struct Planner {
     rng: Rng,
     scratch: CmaScratch,
     last_population: Option<Vec<Vec<f64>>>,
+    /// Handling points of the last call (the dimension of `last_population`).
+    handles: usize,
 }
 
 /// Polish evaluations of a plan whose budget counts iterations.
@@ -102,6 +116,7 @@ impl Planner {
             rng: Rng::seed_from_u64(seed),
             scratch: CmaScratch::new(dim),
             last_population: None,
+            handles: cfg.path.handles,
             cfg,
         })
     }
@@ -150,22 +165,28 @@ impl Planner {
         let clock = Clock::start();
         let call = Allowance::new(budget, clock);
         let refined = self.cfg.variant == Variant::Refined;
+        let inflated = self.inflated(world.obstacles);
+        let exact_length = self.exact_length_among(world, &inflated);
+        let handles = self.choose_handles(world, &inflated, exact_length.is_some())?;
+        let params = PathParams {
+            handles,
+            ..self.cfg.path
+        };
+        self.adapt_to(handles, world, params)?;
         let report = PathProblem::new(
             world.start,
             world.goal,
             world.obstacles,
             self.cfg.bounds,
-            self.cfg.path,
+            params,
         )?;
         let problem = if refined && self.cfg.refined.safety_margin > 0.0 {
-            let mut p = self.cfg.path;
+            let mut p = params;
             p.clearance += self.cfg.refined.safety_margin;
             PathProblem::new(world.start, world.goal, world.obstacles, self.cfg.bounds, p)?
         } else {
             report.clone()
         };
-        let inflated = self.inflated(world.obstacles);
-        let exact_length = self.exact_length_among(world, &inflated);
 
         let previous = match (self.cfg.warm_start, self.last_population.take()) {
             (true, Some(p)) => p,
@@ -209,7 +230,7 @@ impl Planner {
         if polishing {
             let mut starts = vec![z];
             if self.cfg.refined.polish_routes {
-                starts.extend(seeds.routes);
+                starts.extend(seeds.routes.iter().cloned());
             }
             let smooth = SmoothCost::new(
                 &report,
@@ -242,24 +263,66 @@ impl Planner {
         // this the reported cost could rise by a hair between cycles on an unchanged world).
         // Cheaper, not merely collision-free: in a moving world an old detour that is clear
         // but long must not win over a shorter new path (measured: it stalls robots).
-        if let Some(prev) = previous_best {
-            let (old, new) = (report.evaluate(&prev), report.evaluate(&z));
+        if let Some(prev) = &previous_best {
+            let (old, new) = (report.evaluate(prev), report.evaluate(&z));
             if old.cost < new.cost && (old.collision_free || !new.collision_free) {
-                z = prev;
+                z.clone_from(prev);
             }
         }
+
+        let mut eval = report.evaluate(&z);
+        let mut answer: Option<PathProblem> = None;
+        if refined && !eval.collision_free && exact_length.is_some() {
+            // The best-cost answer cuts an obstacle: the best collision-free candidate, then
+            // one built from the exact route.
+            let candidates = std::iter::once(&outcome.best_x)
+                .chain(previous_best.iter())
+                .chain(seeds.agents.iter())
+                .chain(seeds.routes.iter());
+            let found = safe::best_free(&report, candidates)
+                .or_else(|| safe::best_free(&report, outcome.population.iter()));
+            if let Some((zf, ef)) = found {
+                z = zf;
+                eval = ef;
+            } else if let Some((p, zf, ef)) = safe::construct(
+                &mut self.exact,
+                world.start,
+                world.goal,
+                world.obstacles,
+                &inflated,
+                self.cfg.bounds,
+                params,
+                handles,
+            ) {
+                z = zf;
+                eval = ef;
+                answer = Some(p);
+            }
+        }
+        let answer = answer.unwrap_or(report);
+        let shortfall = match (eval.collision_free, exact_length, refined) {
+            (true, _, _) => None,
+            (false, None, _) => Some(Shortfall::NoPath),
+            (false, Some(_), false) => Some(Shortfall::PaperVariant),
+            (false, Some(_), true) => Some(Shortfall::NoFit),
+        };
+        let mut waypoints = Vec::with_capacity(self.cfg.path.samples);
+        answer.samples_into(&z, &mut waypoints);
 
         if self.cfg.warm_start {
             let mut population = outcome.population;
             if let Some(first) = population.first_mut() {
-                first.clone_from(&z);
+                if z.len() == first.len() {
+                    first.clone_from(&z);
+                } else {
+                    // The fallback answer has more handling points: its samples refitted.
+                    let refit = problem.fit_samples(&waypoints);
+                    *first = refit;
+                }
             }
             self.last_population = Some(population);
         }
 
-        let eval = report.evaluate(&z);
-        let mut waypoints = Vec::with_capacity(self.cfg.path.samples);
-        report.samples_into(&z, &mut waypoints);
         Ok(Plan {
             z,
             eval,
@@ -269,7 +332,81 @@ impl Planner {
             iterations: outcome.iterations,
             elapsed: clock.elapsed(),
             convergence,
+            shortfall,
         })
+    }
+
+    /// The handling points of this call: `path.handles`, or with `Handles::Auto` (refined)
+    /// the choice of [`handles::choose`] on the exact route grown by its margin.
+    fn choose_handles(
+        &mut self,
+        world: &World<'_>,
+        inflated: &[Disc],
+        solvable: bool,
+    ) -> Result<usize, PlanError> {
+        let base = self.cfg.path.handles;
+        let Handles::Auto { max } = self.cfg.handles else {
+            return Ok(base);
+        };
+        if self.cfg.variant != Variant::Refined || !solvable {
+            return Ok(if self.cfg.variant == Variant::Refined {
+                self.handles
+            } else {
+                base
+            });
+        }
+        let grown: Vec<Disc> = inflated
+            .iter()
+            .map(|d| d.inflated(handles::ROUTE_MARGIN))
+            .collect();
+        let Ok(Some(route)) = self.exact.solve(world.start, world.goal, &grown) else {
+            return Ok(self.handles);
+        };
+        let route = route.resample(self.cfg.path.samples);
+        let previous = self.last_population.is_some().then_some(self.handles);
+        Ok(handles::choose(
+            &route,
+            world.start,
+            world.goal,
+            world.obstacles,
+            self.cfg.bounds,
+            self.cfg.path,
+            (base, max),
+            previous,
+        ))
+    }
+
+    /// Switches to `handles` handling points: the scratch and the warm-start population
+    /// (each agent's curve refitted with the new count) follow.
+    fn adapt_to(
+        &mut self,
+        handles: usize,
+        world: &World<'_>,
+        params: PathParams,
+    ) -> Result<(), PlanError> {
+        if handles == self.handles {
+            return Ok(());
+        }
+        let old = PathParams {
+            handles: self.handles,
+            ..params
+        };
+        if let Some(population) = self.last_population.take() {
+            let from = PathProblem::new(world.start, world.goal, &[], self.cfg.bounds, old)?;
+            let to = PathProblem::new(world.start, world.goal, &[], self.cfg.bounds, params)?;
+            let mut samples = Vec::with_capacity(params.samples);
+            let refitted = population
+                .iter()
+                .map(|z| {
+                    from.samples_into(z, &mut samples);
+                    to.fit_samples(&samples)
+                })
+                .collect();
+            self.last_population = Some(refitted);
+        }
+        self.scratch = CmaScratch::new(2 * handles);
+        self.handles = handles;
+        Ok(())
     }
 }
 

@@ -15,7 +15,7 @@ use super::target::segment_points;
 use super::{Replanner, Skip};
 use crate::optim::Budget;
 use crate::path::{PathEval, min_clearance, travel_duration};
-use crate::plan::{Plan, PlanError, World};
+use crate::plan::{Plan, PlanError, Shortfall, World};
 
 /// Waypoints of an evasive segment.
 const EVASION_POINTS: usize = 12;
@@ -208,6 +208,7 @@ impl Replanner {
             iterations: 0,
             elapsed: Duration::ZERO,
             convergence: Vec::new(),
+            shortfall: (min < 0.0).then_some(Shortfall::Segment),
         };
         Attempt {
             result: Ok(plan),

@@ -19,7 +19,7 @@ use node_runtime::cli::{WorldArgs, parse_vector};
 use planner::exact::shortest_path;
 use planner::optim::Budget;
 use planner::path::{PathEval, PathProblem};
-use planner::plan::{Plan, Planner, World};
+use planner::plan::{Plan, Planner, Variant, World};
 use planner_daemon::flags::{POINT_ROBOT_CLEARANCE, PlannerFlags};
 use serde_json::{Value, json};
 
@@ -168,6 +168,15 @@ fn eval_json(eval: &PathEval, z: &[f64], waypoints: &[Point2], exact: Option<f64
 fn plan_json(args: &Args, scenario: &str, plan: &Plan, exact: Option<f64>) -> Value {
     let mut out = eval_json(&plan.eval, &plan.z, &plan.waypoints, exact);
     out["scenario"] = json!(scenario);
+    // Only when the answer is not collision-free, and in JSON only for the refined variant:
+    // the paper variant's output stays byte-identical to earlier builds (the digest of
+    // scripts/plan-digest.sh); the human summary names the reason for both.
+    if let Some(why) = plan.shortfall
+        && !(args.json && args.planner.variant == Variant::Paper)
+    {
+        out["reason"] = json!(why.name());
+        out["reason_text"] = json!(why.describe());
+    }
     out["algorithm"] = json!(args.planner.algorithm.to_string());
     out["variant"] = json!(args.planner.variant.name());
     out["seed"] = json!(args.planner.seed);
@@ -209,9 +218,12 @@ fn print(as_json: bool, out: &Value) -> anyhow::Result<()> {
         f("violation"),
         f("min_clearance"),
         if out["collision_free"].as_bool() == Some(true) {
-            "collision-free"
+            "collision-free".to_owned()
         } else {
-            "NOT collision-free"
+            match out["reason_text"].as_str() {
+                Some(why) => format!("NOT collision-free: {why}"),
+                None => "NOT collision-free".to_owned(),
+            }
         }
     );
     match out["exact_length"].as_f64() {

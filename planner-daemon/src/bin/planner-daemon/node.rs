@@ -278,11 +278,12 @@ impl Daemon<'_> {
         }
         let header = self.paths.next_header();
         let cycle = self.replanner.finish(attempt, header);
-        self.log_cycle(&cycle);
+        let shortfall = attempt.result.as_ref().ok().and_then(|p| p.shortfall);
+        self.log_cycle(&cycle, shortfall);
         self.send(&cycle.msg);
     }
 
-    fn log_cycle(&mut self, cycle: &Cycle) {
+    fn log_cycle(&mut self, cycle: &Cycle, shortfall: Option<planner::plan::Shortfall>) {
         let msg = &cycle.msg;
         let status = status_name(msg.status);
         let planning_ms = msg.planning_ns as f64 / 1e6;
@@ -313,9 +314,13 @@ impl Daemon<'_> {
         }
         self.log.last_status = msg.status;
         if cycle.bad_streak_started {
+            let why = shortfall.map_or("the published path enters an inflated obstacle", |s| {
+                s.describe()
+            });
             warn!(
                 status,
                 reason,
+                why,
                 min_clearance_m = msg.min_clearance_m,
                 cost = msg.cost,
                 "path is not collision-free (warned once per streak)"

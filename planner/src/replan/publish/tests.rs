@@ -59,6 +59,7 @@ fn claimed_plan(waypoints: Vec<Point2>) -> Plan {
         iterations: 1,
         elapsed: Duration::from_millis(1),
         convergence: Vec::new(),
+        shortfall: None,
     }
 }
 

@@ -1,0 +1,133 @@
+//! The refined variant's guarantee: never a colliding answer when a collision-free one can be
+//! had. Every answer is judged by the exact clearance of its sample polyline
+//! ([`crate::path::min_clearance`], what `collision_free` means), not by the sampled
+//! violation. The best collision-free candidate (the swarm's best, the polish winner, the
+//! seeds, the previous best, then the whole final population) is kept apart from the
+//! best-cost one; when none is collision-free, [`construct`] builds one: the exact shortest
+//! route grown by a margin, fitted with enough handling points. Only when that fails too is
+//! the answer not collision-free, and [`Shortfall`] says why.
+
+use std::fmt;
+
+use ipc_types::{Disc, Point2};
+
+use crate::exact::ExactSolver;
+use crate::path::{PathEval, PathParams, PathProblem};
+
+/// Extra inflations (m) of the exact route the constructive fallback tries, smallest first.
+pub const FALLBACK_MARGINS: [f64; 5] = [0.01, 0.03, 0.08, 0.2, 0.4];
+/// Largest number of handling points the constructive fallback fits.
+pub const FALLBACK_MAX_HANDLES: usize = 24;
+
+/// Why an answer is not collision-free.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shortfall {
+    /// No collision-free path exists: the exact solver found none (the goal walled in, or
+    /// the start or goal inside an inflated obstacle).
+    NoPath,
+    /// The paper variant returns its swarm's best as it is (no fallback).
+    PaperVariant,
+    /// A path exists, but neither the swarm nor a spline of up to
+    /// [`FALLBACK_MAX_HANDLES`] handling points along the exact route (grown by each of
+    /// [`FALLBACK_MARGINS`]) clears every obstacle.
+    NoFit,
+    /// A straight segment (an evasion, or the last bit to a standoff point) that crosses an
+    /// obstacle.
+    Segment,
+}
+
+impl Shortfall {
+    /// The snake_case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shortfall::NoPath => "no_path",
+            Shortfall::PaperVariant => "paper_variant",
+            Shortfall::NoFit => "no_fit",
+            Shortfall::Segment => "segment",
+        }
+    }
+
+    /// One sentence for a person.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Shortfall::NoPath => {
+                "no collision-free path exists (goal walled in, or start or goal inside an obstacle)"
+            }
+            Shortfall::PaperVariant => {
+                "the paper variant returns its swarm's best without a collision-free fallback"
+            }
+            Shortfall::NoFit => {
+                "a path exists, but no spline of up to 24 handling points along it clears every obstacle"
+            }
+            Shortfall::Segment => {
+                "the straight segment to the evasion or standoff point crosses an obstacle"
+            }
+        }
+    }
+}
+
+impl fmt::Display for Shortfall {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.name(), self.describe())
+    }
+}
+
+/// The cheapest collision-free candidate on `report`, with its evaluation.
+pub fn best_free<'a>(
+    report: &PathProblem,
+    candidates: impl IntoIterator<Item = &'a Vec<f64>>,
+) -> Option<(Vec<f64>, PathEval)> {
+    let mut best: Option<(&Vec<f64>, PathEval)> = None;
+    for z in candidates {
+        let e = report.evaluate(z);
+        if e.collision_free && best.as_ref().is_none_or(|(_, b)| e.cost < b.cost) {
+            best = Some((z, e));
+        }
+    }
+    best.map(|(z, e)| (z.clone(), e))
+}
+
+/// A collision-free answer built from the exact route: for each margin of
+/// [`FALLBACK_MARGINS`], the exact shortest path among `inflated` grown by it; for n from
+/// `from` up to [`FALLBACK_MAX_HANDLES`], the least-squares fit of each route with n handling
+/// points; the first fit whose polyline clears `inflated` wins (the fewest handling points,
+/// then the smallest margin). Returns the problem of that n, the fit and its evaluation.
+pub fn construct(
+    exact: &mut ExactSolver,
+    start: Point2,
+    goal: Point2,
+    obstacles: &[Disc],
+    inflated: &[Disc],
+    bounds: [f64; 2],
+    params: PathParams,
+    from: usize,
+) -> Option<(PathProblem, Vec<f64>, PathEval)> {
+    let routes: Vec<Vec<Point2>> = FALLBACK_MARGINS
+        .iter()
+        .filter_map(|&m| {
+            let grown: Vec<Disc> = inflated.iter().map(|d| d.inflated(m)).collect();
+            let route = exact.solve(start, goal, &grown).ok().flatten()?;
+            Some(route.resample(params.samples))
+        })
+        .collect();
+    if routes.is_empty() {
+        return None;
+    }
+    let mut n = from.max(1);
+    while n <= FALLBACK_MAX_HANDLES {
+        let p = PathParams {
+            handles: n,
+            ..params
+        };
+        let problem = PathProblem::new(start, goal, obstacles, bounds, p).ok()?;
+        for route in &routes {
+            let z = problem.fit(route);
+            let e = problem.evaluate(&z);
+            if e.collision_free {
+                return Some((problem, z, e));
+            }
+        }
+        n += if n < 8 { 1 } else { 4 };
+    }
+    None
+}
