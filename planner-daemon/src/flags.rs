@@ -6,7 +6,7 @@ use clap::Args;
 use ipc_types::scenario::Scenario;
 use planner::optim::Algorithm;
 use planner::path::{MAX_HANDLES, PathParams};
-use planner::plan::{PlannerConfig, Variant};
+use planner::plan::{Handles, PlannerConfig, Variant};
 
 /// The clearance of the daemon when `--clearance` is not given (m): robot radius 0.2 plus a
 /// margin of 0.1.
@@ -14,6 +14,15 @@ pub const ROBOT_CLEARANCE: f64 = 0.3;
 /// The clearance of `plan` when `--clearance` is not given (m): a point robot, as in the
 /// paper (SPEC §2: offline experiments).
 pub const POINT_ROBOT_CLEARANCE: f64 = 0.0;
+
+/// `--handles`: `auto` or a fixed count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HandlesArg {
+    /// Chosen from the world (refined), 3 (paper).
+    Auto,
+    /// This many.
+    Fixed(usize),
+}
 
 /// How the planner plans: which optimizer, which variant, how many agents and handling
 /// points, which seed, how far from the obstacles.
@@ -28,9 +37,11 @@ pub struct PlannerFlags {
     /// Population size N (>= 4).
     #[arg(long, default_value_t = 100, value_parser = parse_agents)]
     pub agents: usize,
-    /// Handling points n (decision vector of 2n numbers), 1..=64.
-    #[arg(long, default_value_t = 3, value_parser = parse_handles)]
-    pub handles: usize,
+    /// Handling points n (decision vector of 2n numbers): `auto` (the refined variant chooses
+    /// n in 3..=8 from the world, re-deciding as it changes; the paper variant uses 3) or a
+    /// number in 1..=64.
+    #[arg(long, default_value = "auto", value_parser = parse_handles)]
+    pub handles: HandlesArg,
     /// Seed of every random draw.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -48,17 +59,27 @@ impl PlannerFlags {
 
     /// The planner configuration these flags describe, bounded by `scenario`.
     pub fn config(&self, scenario: &Scenario, clearance: f64, warm_start: bool) -> PlannerConfig {
+        let (handles, mode) = match self.handles {
+            HandlesArg::Auto => (
+                PathParams::default().handles,
+                Handles::Auto {
+                    max: planner::plan::handles::AUTO_MAX,
+                },
+            ),
+            HandlesArg::Fixed(n) => (n, Handles::Fixed),
+        };
         PlannerConfig {
             algorithm: self.algorithm,
             variant: self.variant,
             agents: self.agents,
             path: PathParams {
-                handles: self.handles,
+                handles,
                 clearance,
                 ..PathParams::default()
             },
             bounds: [scenario.lb, scenario.ub],
             warm_start,
+            handles: mode,
             ..PlannerConfig::default()
         }
     }
@@ -71,10 +92,13 @@ fn parse_agents(s: &str) -> Result<usize, String> {
     }
 }
 
-fn parse_handles(s: &str) -> Result<usize, String> {
+fn parse_handles(s: &str) -> Result<HandlesArg, String> {
     match s.parse::<usize>() {
-        Ok(n) if (1..=MAX_HANDLES).contains(&n) => Ok(n),
-        _ => Err(format!("'{s}' is not an integer in 1..={MAX_HANDLES}")),
+        _ if s == "auto" => Ok(HandlesArg::Auto),
+        Ok(n) if (1..=MAX_HANDLES).contains(&n) => Ok(HandlesArg::Fixed(n)),
+        _ => Err(format!(
+            "'{s}' is not auto or an integer in 1..={MAX_HANDLES}"
+        )),
     }
 }
 
@@ -96,6 +120,15 @@ mod tests {
         planner: PlannerFlags,
     }
 
+    fn scenario() -> Scenario {
+        Scenario::parse(
+            "name = \"t\"\nbounds = [-3.0, 7.0]\nstart = [0.0, 0.0]\ngoal = [1.0, 1.0]\n\
+             start_heading = 0.0\nstart_jitter = 0.0\ngoal_jitter = 0.0\n",
+            "inline",
+        )
+        .unwrap()
+    }
+
     fn parse(extra: &[&str]) -> Result<PlannerFlags, clap::Error> {
         Cli::try_parse_from(["plan"].iter().chain(extra)).map(|c| c.planner)
     }
@@ -107,7 +140,13 @@ mod tests {
             (sut.algorithm, sut.variant),
             (Algorithm::Hybrid, Variant::Refined)
         );
-        assert_eq!((sut.agents, sut.handles, sut.seed), (100, 3, 0));
+        assert_eq!(
+            (sut.agents, sut.handles, sut.seed),
+            (100, HandlesArg::Auto, 0)
+        );
+        let cfg = sut.config(&scenario(), 0.0, false);
+        assert_eq!(cfg.path.handles, 3);
+        assert!(matches!(cfg.handles, Handles::Auto { .. }));
         assert_eq!(sut.clearance_or(ROBOT_CLEARANCE), 0.3);
         assert_eq!(sut.clearance_or(POINT_ROBOT_CLEARANCE), 0.0);
     }
@@ -132,14 +171,9 @@ mod tests {
     #[test]
     fn the_scenario_shapes_the_config() {
         let sut = parse(&["--handles", "5", "--clearance", "0"]).unwrap();
-        let scenario = Scenario::parse(
-            "name = \"t\"\nbounds = [-3.0, 7.0]\nstart = [0.0, 0.0]\ngoal = [1.0, 1.0]\n\
-             start_heading = 0.0\nstart_jitter = 0.0\ngoal_jitter = 0.0\n",
-            "inline",
-        )
-        .unwrap();
-        let cfg = sut.config(&scenario, sut.clearance_or(ROBOT_CLEARANCE), true);
+        let cfg = sut.config(&scenario(), sut.clearance_or(ROBOT_CLEARANCE), true);
         assert_eq!((cfg.path.handles, cfg.path.clearance), (5, 0.0));
+        assert_eq!(cfg.handles, Handles::Fixed);
         assert_eq!(cfg.bounds, [-3.0, 7.0]);
         assert!(cfg.warm_start);
     }

@@ -139,7 +139,15 @@ proptest! {
             prop_assert!(plan.elapsed < Duration::from_secs(5), "took {:?}", plan.elapsed);
             let e = plan.eval;
             prop_assert!(!e.cost.is_nan() && !e.length.is_nan() && !e.min_clearance.is_nan(), "{:?}", e);
-            prop_assert!(plan.z.len() == 2 * handles && plan.z.iter().all(|v| v.is_finite()));
+            // The paper variant keeps n; the refined one chooses n >= the configured one
+            // (auto handles, or the collision-free fallback's fit).
+            let n = plan.handles();
+            if refined {
+                prop_assert!((handles..=planner::plan::safe::FALLBACK_MAX_HANDLES).contains(&n), "n = {n}");
+            } else {
+                prop_assert_eq!(n, handles);
+            }
+            prop_assert!(plan.z.len() == 2 * n && plan.z.iter().all(|v| v.is_finite()));
             prop_assert!(plan.waypoints.iter().all(|p| p.x.is_finite() && p.y.is_finite()));
             prop_assert!(plan.exact_length.is_none_or(|l| l.is_finite() && l >= 0.0));
         }

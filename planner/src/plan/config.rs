@@ -78,6 +78,10 @@ pub struct RefinedOptions {
     /// Extra margin (m) added to the obstacles while optimising (not when reporting), so that
     /// a spline that is feasible at its samples also clears the obstacles between samples.
     pub safety_margin: f64,
+    /// Never answer with a colliding path when a collision-free one can be had: the best
+    /// collision-free candidate, else the exact route fitted with enough handling points
+    /// (see `super::safe`). Buys: liveness in the daemon (a colliding answer stops the robot).
+    pub collision_free_fallback: bool,
 }
 
 impl Default for RefinedOptions {
@@ -92,15 +96,15 @@ impl Default for RefinedOptions {
             polish_rho: 1e3,
             polish_routes: true,
             safety_margin: 0.005,
+            collision_free_fallback: true,
         }
     }
 }
 
 /// How many handling points a planning call uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Handles {
     /// Always `path.handles` (the paper variant always uses this).
-    #[default]
     Fixed,
     /// The refined variant chooses n from the world (see `super::handles`), from
     /// `path.handles` up to `max`.
@@ -141,7 +145,9 @@ impl Default for PlannerConfig {
             bounds: [-10.0, 10.0],
             warm_start: true,
             refined: RefinedOptions::default(),
-            handles: Handles::Fixed,
+            handles: Handles::Auto {
+                max: super::handles::AUTO_MAX,
+            },
         }
     }
 }

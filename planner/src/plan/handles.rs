@@ -1,60 +1,84 @@
 //! `Handles::Auto`: the refined variant chooses its number of handling points from the world.
 //!
-//! The exact shortest route, grown by [`ROUTE_MARGIN`], is fitted (least squares) with n =
-//! `min, min + 1, ..` handling points; the first n whose fit clears every obstacle and is at
-//! most [`LENGTH_TOLERANCE`] longer than the route wins. A route with few turns among few
+//! The exact shortest route, grown by each of [`ROUTE_MARGINS`], is fitted (least squares)
+//! with n = `min, min + 1, ..` handling points; the first n with a fit that clears every
+//! obstacle and is at most [`LENGTH_TOLERANCE`] longer than the exact path wins. A route with few turns among few
 //! obstacles is fitted well by three; one that weaves between ten discs needs more. When no n
 //! up to the cap qualifies, the collision-free fit that is shortest wins, else the cap.
 //! Hysteresis for the replanner: the previous n stays while it still qualifies and is not more
 //! than [`KEEP_ABOVE`] above the new choice (no flapping between cycles).
 
-use ipc_types::Point2;
+use ipc_types::{Disc, Point2};
 
-use crate::path::{PathEval, PathParams, PathProblem};
+use crate::path::{PathParams, PathProblem};
 
-/// Growth (m) of the obstacles for the route the choice fits.
-pub const ROUTE_MARGIN: f64 = 0.05;
-/// A fit qualifies when it is at most this much (fraction) longer than its route.
+/// Growths (m) of the obstacles for the routes the choice fits.
+pub const ROUTE_MARGINS: [f64; 2] = [0.05, 0.15];
+/// A fit qualifies when it clears every obstacle and is at most this much (fraction) longer
+/// than the exact shortest path.
 pub const LENGTH_TOLERANCE: f64 = 0.01;
 /// The previous n is kept while it qualifies and is at most this much above the choice.
 pub const KEEP_ABOVE: usize = 2;
 /// The default cap of `Handles::Auto`.
-pub const AUTO_MAX: usize = 8;
+pub const AUTO_MAX: usize = 12;
 
-/// Whether the fit `e` of a route of length `route_len` qualifies.
-fn qualifies(e: &PathEval, route_len: f64) -> bool {
-    e.collision_free && e.length <= route_len * (1.0 + LENGTH_TOLERANCE)
-}
-
-/// The number of handling points for `route` (the grown exact route, resampled), between
-/// `min` and `max`; `previous` is the last call's choice.
+/// The best fit of `routes` with `n` handling points: `(qualifies, collision-free length)`.
 #[allow(clippy::too_many_arguments)]
-pub fn choose(
-    route: &[Point2],
+fn try_n(
+    n: usize,
+    routes: &[Vec<Point2>],
+    exact: f64,
     start: Point2,
     goal: Point2,
-    obstacles: &[ipc_types::Disc],
+    obstacles: &[Disc],
+    bounds: [f64; 2],
+    params: PathParams,
+) -> (bool, Option<f64>) {
+    let p = PathParams {
+        handles: n,
+        ..params
+    };
+    let Ok(problem) = PathProblem::new(start, goal, obstacles, bounds, p) else {
+        return (false, None);
+    };
+    let mut best: Option<f64> = None;
+    for route in routes {
+        let e = problem.evaluate(&problem.fit(route));
+        if e.collision_free && best.is_none_or(|l| e.length < l) {
+            best = Some(e.length);
+        }
+    }
+    (
+        best.is_some_and(|l| l <= exact * (1.0 + LENGTH_TOLERANCE)),
+        best,
+    )
+}
+
+/// The number of handling points for `routes` (the exact route grown by each of
+/// [`ROUTE_MARGINS`], resampled) whose exact length is `exact`, between `min` and `max`;
+/// `previous` is the last call's choice.
+#[allow(clippy::too_many_arguments)]
+pub fn choose(
+    routes: &[Vec<Point2>],
+    exact: f64,
+    start: Point2,
+    goal: Point2,
+    obstacles: &[Disc],
     bounds: [f64; 2],
     params: PathParams,
     (min, max): (usize, usize),
     previous: Option<usize>,
 ) -> usize {
-    let route_len = crate::path::polyline_length(route);
     let max = max.max(min);
+    let at = |n: usize| try_n(n, routes, exact, start, goal, obstacles, bounds, params);
     let mut fallback: Option<(usize, f64)> = None;
     let mut chosen = None;
     for n in min..=max {
-        let p = PathParams {
-            handles: n,
-            ..params
-        };
-        let Ok(problem) = PathProblem::new(start, goal, obstacles, bounds, p) else {
-            continue;
-        };
-        let e = problem.evaluate(&problem.fit(route));
-        let ok = qualifies(&e, route_len);
-        if e.collision_free && fallback.is_none_or(|(_, l)| e.length < l) {
-            fallback = Some((n, e.length));
+        let (ok, len) = at(n);
+        if let Some(l) = len
+            && fallback.is_none_or(|(_, b)| l < b)
+        {
+            fallback = Some((n, l));
         }
         if ok {
             chosen = Some(n);
@@ -63,16 +87,7 @@ pub fn choose(
     }
     let chosen = chosen.or(fallback.map(|(n, _)| n)).unwrap_or(max);
     match previous {
-        Some(p) if p > chosen && p <= chosen + KEEP_ABOVE && p <= max => {
-            let p_params = PathParams {
-                handles: p,
-                ..params
-            };
-            match PathProblem::new(start, goal, obstacles, bounds, p_params) {
-                Ok(problem) if qualifies(&problem.evaluate(&problem.fit(route)), route_len) => p,
-                _ => chosen,
-            }
-        }
+        Some(p) if p > chosen && p <= chosen + KEEP_ABOVE && p <= max && at(p).0 => p,
         _ => chosen,
     }
 }

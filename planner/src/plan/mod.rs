@@ -167,7 +167,7 @@ impl Planner {
         let refined = self.cfg.variant == Variant::Refined;
         let inflated = self.inflated(world.obstacles);
         let exact_length = self.exact_length_among(world, &inflated);
-        let handles = self.choose_handles(world, &inflated, exact_length.is_some())?;
+        let handles = self.choose_handles(world, &inflated, exact_length)?;
         let params = PathParams {
             handles,
             ..self.cfg.path
@@ -272,7 +272,11 @@ impl Planner {
 
         let mut eval = report.evaluate(&z);
         let mut answer: Option<PathProblem> = None;
-        if refined && !eval.collision_free && exact_length.is_some() {
+        if refined
+            && self.cfg.refined.collision_free_fallback
+            && !eval.collision_free
+            && exact_length.is_some()
+        {
             // The best-cost answer cuts an obstacle: the best collision-free candidate, then
             // one built from the exact route.
             let candidates = std::iter::once(&outcome.best_x)
@@ -342,30 +346,33 @@ impl Planner {
         &mut self,
         world: &World<'_>,
         inflated: &[Disc],
-        solvable: bool,
+        exact_length: Option<f64>,
     ) -> Result<usize, PlanError> {
         let base = self.cfg.path.handles;
         let Handles::Auto { max } = self.cfg.handles else {
             return Ok(base);
         };
-        if self.cfg.variant != Variant::Refined || !solvable {
+        let (Variant::Refined, Some(exact)) = (self.cfg.variant, exact_length) else {
             return Ok(if self.cfg.variant == Variant::Refined {
                 self.handles
             } else {
                 base
             });
-        }
-        let grown: Vec<Disc> = inflated
-            .iter()
-            .map(|d| d.inflated(handles::ROUTE_MARGIN))
-            .collect();
-        let Ok(Some(route)) = self.exact.solve(world.start, world.goal, &grown) else {
-            return Ok(self.handles);
         };
-        let route = route.resample(self.cfg.path.samples);
+        let mut routes = Vec::with_capacity(handles::ROUTE_MARGINS.len());
+        for m in handles::ROUTE_MARGINS {
+            let grown: Vec<Disc> = inflated.iter().map(|d| d.inflated(m)).collect();
+            if let Ok(Some(route)) = self.exact.solve(world.start, world.goal, &grown) {
+                routes.push(route.resample(self.cfg.path.samples));
+            }
+        }
+        if routes.is_empty() {
+            return Ok(self.handles);
+        }
         let previous = self.last_population.is_some().then_some(self.handles);
         Ok(handles::choose(
-            &route,
+            &routes,
+            exact,
             world.start,
             world.goal,
             world.obstacles,

@@ -20,7 +20,8 @@ pub const ALTERNATIVES_MAX_OBSTACLES: usize = 16;
 pub struct Seeds {
     /// Agents given to the optimizer before the uniform ones.
     pub agents: Vec<Vec<f64>>,
-    /// One fitted route per homotopy class, for the polish.
+    /// One fitted route per homotopy class (the smallest margin whose fit is clear), for the
+    /// polish.
     pub routes: Vec<Vec<f64>>,
 }
 
@@ -51,7 +52,11 @@ pub fn seeds(
             } else {
                 1
             };
-            for (m, &margin) in opts.route_margins.iter().enumerate() {
+            // Per route (by rank), the fit of the smallest margin that clears the obstacles
+            // (with the safety margin), else the fit of the first margin: the polish race
+            // starts from these, and a clear start keeps the race's answer clear.
+            let mut per_rank: Vec<(Vec<f64>, bool)> = Vec::new();
+            for &margin in &opts.route_margins {
                 let grown: Vec<Disc> = inflated.iter().map(|d| d.inflated(margin)).collect();
                 let routes = if k > 1 {
                     exact.alternatives(world.start, world.goal, &grown, k)
@@ -60,16 +65,27 @@ pub fn seeds(
                         .solve(world.start, world.goal, &grown)
                         .map(|r| r.into_iter().collect())
                 };
-                for route in routes.into_iter().flatten() {
+                for (rank, route) in routes.into_iter().flatten().enumerate() {
                     let fitted = problem.fit(&route.resample(problem.params().samples));
-                    if m == 0 {
-                        out.routes.push(fitted.clone());
+                    match per_rank.get_mut(rank) {
+                        None => {
+                            let clear = problem.evaluate(&fitted).collision_free;
+                            per_rank.push((fitted.clone(), clear));
+                        }
+                        Some((best, false)) => {
+                            if problem.evaluate(&fitted).collision_free {
+                                *best = fitted.clone();
+                                per_rank[rank].1 = true;
+                            }
+                        }
+                        Some(_) => {}
                     }
                     if out.agents.len() < n {
                         out.agents.push(fitted);
                     }
                 }
             }
+            out.routes = per_rank.into_iter().map(|(z, _)| z).collect();
         }
         if opts.seed_straight_line && out.agents.len() < n {
             out.agents.push(problem.straight_line());

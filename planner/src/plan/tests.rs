@@ -85,6 +85,7 @@ fn planner_refined_with_every_option_off_is_the_paper_variant() {
         seed_straight_line: false,
         local_refine: false,
         safety_margin: 0.0,
+        collision_free_fallback: false,
         ..RefinedOptions::default()
     };
     let mk = |variant, refined| {
@@ -92,6 +93,7 @@ fn planner_refined_with_every_option_off_is_the_paper_variant() {
             variant,
             warm_start: false,
             refined,
+            handles: Handles::Fixed,
             ..PlannerConfig::default()
         };
         Planner::new(cfg, 9)
