@@ -1,7 +1,8 @@
 //! Cost of one decision vector (SPEC §2: n = 3, 100 samples): the fast `Objective::cost` on
-//! paper-static, the full `evaluate`, and the kernel with 4 and 64 obstacles.
+//! paper-static, the full `evaluate`, the kernel with 4 and 64 obstacles, and one evaluation
+//! on random worlds of 4 and 64 discs (issue 12).
 //!
-//! `cargo bench -p planner-daemon --bench cost -- --warm-up-time 1 --measurement-time 3`
+//! `cargo bench -p planner --bench cost -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{Criterion, black_box, criterion_main};
 use ipc_types::{Disc, Point2};
@@ -81,9 +82,45 @@ fn obstacles(c: &mut Criterion) {
     g.finish();
 }
 
+/// Issue 12's figures: one evaluation on a random world (planner::worlds, holdout seed
+/// 1000000) with 4 and 64 discs, n = 3, at the fit of the exact route (what the swarm
+/// evaluates near the end) and at the straight line.
+fn random_worlds(c: &mut Criterion) {
+    use planner::exact::shortest_path;
+    use planner::worlds::{WorldSpec, generate};
+    let mut g = c.benchmark_group("world");
+    for count in [4usize, 64] {
+        let spec = WorldSpec {
+            discs: [count, count],
+            ..WorldSpec::default()
+        };
+        let w = generate(&spec, 1_000_000);
+        let sut = PathProblem::new(
+            w.start,
+            w.goal,
+            &w.obstacles,
+            [-10.0, 10.0],
+            PathParams::default(),
+        )
+        .expect("valid problem");
+        let route = shortest_path(w.start, w.goal, &w.obstacles)
+            .expect("valid world")
+            .expect("a path exists");
+        let fitted = sut.fit(&route.resample(100));
+        let line = sut.straight_line();
+        g.bench_function(format!("discs{count}/route_fit"), |b| {
+            b.iter(|| sut.cost(black_box(&fitted)))
+        });
+        g.bench_function(format!("discs{count}/straight_line"), |b| {
+            b.iter(|| sut.cost(black_box(&line)))
+        });
+    }
+    g.finish();
+}
+
 /// The group (in a private module: the macro's `pub fn` needs no docs there).
 mod group {
-    use super::{cost, evaluate, obstacles};
-    criterion::criterion_group!(benches, cost, evaluate, obstacles);
+    use super::{cost, evaluate, obstacles, random_worlds};
+    criterion::criterion_group!(benches, cost, evaluate, obstacles, random_worlds);
 }
 criterion_main!(group::benches);

@@ -40,6 +40,7 @@ pub(crate) struct Inflated {
     y: f64,
     r2: f64,
     inv_r: f64,
+    r: f64,
 }
 
 impl Inflated {
@@ -51,7 +52,119 @@ impl Inflated {
             y: disc.y,
             r2: r * r,
             inv_r: 1.0 / r,
+            r,
         }
+    }
+}
+
+/// Fewer obstacles than this are scanned without the grid (the scan is cheaper).
+const CULL_MIN: usize = 8;
+/// Most 64-obstacle words a grid query holds (more obstacles: no grid).
+const MAX_WORDS: usize = 4;
+/// Most cells per side of the grid.
+const MAX_CELLS: usize = 16;
+
+/// The obstacles of one problem and, with [`CULL_MIN`] or more, a uniform grid over their
+/// bounding box, built once per world: per cell, a bit mask of the obstacles whose bounding
+/// box overlaps it. A block of samples visits only the obstacles of the cells its bounding
+/// box overlaps, in index order, so the sum is the one of the full scan bit for bit (the
+/// skipped obstacles are the ones the full scan finds not near: their bounding box misses
+/// the block's, so no lane is near them).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Field {
+    discs: Vec<Inflated>,
+    grid: Option<Grid>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Grid {
+    origin: [f64; 2],
+    inv_cell: f64,
+    cells: usize,
+    words: usize,
+    /// `cells * cells * words`, row-major by (cy, cx), then word.
+    masks: Vec<u64>,
+}
+
+impl Grid {
+    fn new(discs: &[Inflated]) -> Option<Self> {
+        let words = discs.len().div_ceil(64);
+        if discs.len() < CULL_MIN || words > MAX_WORDS {
+            return None;
+        }
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for d in discs {
+            lo = [lo[0].min(d.x - d.r), lo[1].min(d.y - d.r)];
+            hi = [hi[0].max(d.x + d.r), hi[1].max(d.y + d.r)];
+        }
+        let span = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        if !(span.is_finite() && span > 0.0) {
+            return None;
+        }
+        let cells = ((discs.len() as f64).sqrt().ceil() as usize * 2).clamp(2, MAX_CELLS);
+        let mut grid = Self {
+            origin: lo,
+            inv_cell: cells as f64 / span,
+            cells,
+            words,
+            masks: vec![0; cells * cells * words],
+        };
+        for (i, d) in discs.iter().enumerate() {
+            let (cx0, cx1) = grid.range(0, d.x - d.r, d.x + d.r);
+            let (cy0, cy1) = grid.range(1, d.y - d.r, d.y + d.r);
+            for cy in cy0..=cy1 {
+                for cx in cx0..=cx1 {
+                    grid.masks[(cy * cells + cx) * words + i / 64] |= 1 << (i % 64);
+                }
+            }
+        }
+        Some(grid)
+    }
+
+    /// The cell of coordinate `v` on `axis`, clamped to the grid (monotone in `v`).
+    #[inline(always)]
+    fn cell(&self, axis: usize, v: f64) -> usize {
+        let c = (v - self.origin[axis]) * self.inv_cell;
+        // `as` saturates (negative and NaN to 0).
+        (c as usize).min(self.cells - 1)
+    }
+
+    #[inline(always)]
+    fn range(&self, axis: usize, lo: f64, hi: f64) -> (usize, usize) {
+        (self.cell(axis, lo), self.cell(axis, hi))
+    }
+
+    /// The OR of the masks of the cells `[x0, x1] x [y0, y1]` overlaps, into `out`.
+    #[inline(always)]
+    fn query(&self, x: (f64, f64), y: (f64, f64), out: &mut [u64; MAX_WORDS]) {
+        let (cx0, cx1) = self.range(0, x.0, x.1);
+        let (cy0, cy1) = self.range(1, y.0, y.1);
+        let w = self.words;
+        for cy in cy0..=cy1 {
+            let row = &self.masks[(cy * self.cells + cx0) * w..(cy * self.cells + cx1 + 1) * w];
+            for cell in row.chunks_exact(w) {
+                for (o, &m) in out.iter_mut().zip(cell) {
+                    *o |= m;
+                }
+            }
+        }
+    }
+}
+
+impl Field {
+    /// `obstacles` grown by `clearance`, with their grid.
+    pub(crate) fn new(obstacles: &[Disc], clearance: f64) -> Self {
+        let discs: Vec<Inflated> = obstacles
+            .iter()
+            .map(|d| Inflated::new(d, clearance))
+            .collect();
+        let grid = Grid::new(&discs);
+        Self { discs, grid }
+    }
+
+    /// Number of obstacles.
+    pub(crate) fn len(&self) -> usize {
+        self.discs.len()
     }
 }
 
@@ -100,7 +213,7 @@ impl Blocks {
 
     /// `(L, V)` of the decision vector `z = [x_1..x_n, y_1..y_n]` (`z.len() == 2n`, finite):
     /// polyline length and mean violation over the obstacles (0 with none).
-    pub(crate) fn length_violation(&self, z: &[f64], obstacles: &[Inflated]) -> (f64, f64) {
+    pub(crate) fn length_violation(&self, z: &[f64], obstacles: &Field) -> (f64, f64) {
         // Small handle counts get their own copy of the kernel (the sum over the handles
         // unrolled); the results are bit-identical to the general one.
         match self.handles {
@@ -115,7 +228,8 @@ impl Blocks {
 
     /// The kernel for `N` handles (`N = 0`: any number).
     #[inline(always)]
-    fn kernel<const N: usize>(&self, z: &[f64], obstacles: &[Inflated]) -> (f64, f64) {
+    fn kernel<const N: usize>(&self, z: &[f64], field: &Field) -> (f64, f64) {
+        let obstacles = &field.discs[..];
         let (zx, zy) = z.split_at(self.handles.min(z.len()));
         let stride = self.handles + 2;
         let mut len_acc = [0.0; LANES];
@@ -134,7 +248,7 @@ impl Blocks {
             }
             carry = Some((xs[SLOTS - 1], ys[SLOTS - 1]));
             if !obstacles.is_empty() {
-                viol += block_violation(&xs, &ys, owned, obstacles);
+                viol += block_violation(&xs, &ys, owned, obstacles, field.grid.as_ref());
             }
         }
         let length = len_acc.iter().sum();
@@ -216,24 +330,68 @@ fn row_lengths(xs: &Slots, ys: &Slots, px: [f64; LANES], py: [f64; LANES]) -> [f
     acc
 }
 
-/// Sum over `obstacles` and the owned slots of `max(1 - d / R, 0)`.
-fn block_violation(xs: &Slots, ys: &Slots, owned: &Aligned, obstacles: &[Inflated]) -> f64 {
+/// Sum over `obstacles` and the owned slots of `max(1 - d / R, 0)`; with a grid, only the
+/// obstacles of the cells the block's bounding box overlaps are visited (same order).
+fn block_violation(
+    xs: &Slots,
+    ys: &Slots,
+    owned: &Aligned,
+    obstacles: &[Inflated],
+    grid: Option<&Grid>,
+) -> f64 {
     let (x0, x1) = lane_bounds(xs);
     let (y0, y1) = lane_bounds(ys);
-    let mut sum = 0.0;
-    for o in obstacles {
+    let near = |o: &Inflated| {
         let mut near = false;
         for q in 0..LANES {
             let ex = o.x - clamp(o.x, x0[q], x1[q]);
             let ey = o.y - clamp(o.y, y0[q], y1[q]);
             near |= ex * ex + ey * ey < o.r2;
         }
-        if !near {
-            continue;
+        near
+    };
+    let mut sum = 0.0;
+    let bx = (min_of(&x0), max_of(&x1));
+    let by = (min_of(&y0), max_of(&y1));
+    let finite = [bx.0, bx.1, by.0, by.1].iter().all(|v| !v.is_nan());
+    match grid {
+        Some(g) if finite => {
+            let mut mask = [0u64; MAX_WORDS];
+            g.query(bx, by, &mut mask);
+            for (w, &bits) in mask[..g.words].iter().enumerate() {
+                let mut b = bits;
+                while b != 0 {
+                    let o = &obstacles[w * 64 + b.trailing_zeros() as usize];
+                    b &= b - 1;
+                    if near(o) {
+                        sum += disc_violation(xs, ys, owned, o);
+                    }
+                }
+            }
         }
-        sum += disc_violation(xs, ys, owned, o);
+        _ => {
+            for o in obstacles {
+                if near(o) {
+                    sum += disc_violation(xs, ys, owned, o);
+                }
+            }
+        }
     }
     sum
+}
+
+/// Smallest lane entry (NaN if any is NaN).
+#[inline(always)]
+fn min_of(v: &[f64; LANES]) -> f64 {
+    v.iter()
+        .fold(v[0], |a, &b| if b < a || b.is_nan() { b } else { a })
+}
+
+/// Largest lane entry (NaN if any is NaN).
+#[inline(always)]
+fn max_of(v: &[f64; LANES]) -> f64 {
+    v.iter()
+        .fold(v[0], |a, &b| if b > a || b.is_nan() { b } else { a })
 }
 
 /// `sum_s owned_s max(1 - d_s / R, 0)` over the block's slots for one disc: the squared
@@ -315,7 +473,7 @@ mod tests {
             let w = spline::basis(5, samples);
             let sut = Blocks::new(&w, 3, Point2::new(0.0, 0.0), Point2::new(3.0, 4.0));
             let z = [0.75, 1.5, 2.25, 1.0, 2.0, 3.0];
-            let (l, v) = sut.length_violation(&z, &[]);
+            let (l, v) = sut.length_violation(&z, &Field::new(&[], 0.0));
             assert!((l - 5.0).abs() < 1e-12, "samples {samples}: {l}");
             assert_eq!(v, 0.0);
             let owned: f64 = sut.owned.iter().flat_map(|m| m.0).sum();
@@ -330,9 +488,52 @@ mod tests {
         for samples in [2, 3, 50, 99, 100] {
             let w = spline::basis(3, samples);
             let sut = Blocks::new(&w, 1, Point2::new(0.0, 0.0), Point2::new(1.0, 0.0));
-            let disc = Inflated::new(&Disc::new(0.0, 0.0, 99.0), 1.0);
-            let (_, v) = sut.length_violation(&[0.5, 0.0], &[disc]);
+            let field = Field::new(&[Disc::new(0.0, 0.0, 99.0)], 1.0);
+            let (_, v) = sut.length_violation(&[0.5, 0.0], &field);
             assert!((v - (1.0 - 0.005)).abs() < 1e-14, "{samples}: {v}");
         }
+    }
+
+    #[test]
+    fn the_grid_gives_the_full_scan_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for count in [8, 9, 20, 64, 65, 200, 256] {
+            let discs: Vec<Disc> = (0..count)
+                .map(|_| {
+                    Disc::new(
+                        rng.random_range(-10.0..10.0),
+                        rng.random_range(-10.0..10.0),
+                        rng.random_range(0.2..1.5),
+                    )
+                })
+                .collect();
+            let with = Field::new(&discs, 0.1);
+            assert!(with.grid.is_some(), "{count}");
+            let without = Field {
+                grid: None,
+                ..with.clone()
+            };
+            for handles in [3, 5, 8] {
+                let w = spline::basis(handles + 2, 100);
+                let sut = Blocks::new(&w, handles, Point2::new(-9.0, -9.0), Point2::new(9.0, 8.0));
+                for _ in 0..50 {
+                    let z: Vec<f64> = (0..2 * handles)
+                        .map(|_| rng.random_range(-10.0..10.0))
+                        .collect();
+                    let (a, b) = (
+                        sut.length_violation(&z, &with),
+                        sut.length_violation(&z, &without),
+                    );
+                    assert_eq!(a.1.to_bits(), b.1.to_bits(), "{count} discs, n = {handles}");
+                    assert_eq!(a.0.to_bits(), b.0.to_bits());
+                }
+            }
+        }
+        // Above 256 obstacles: no grid (the full scan).
+        let many: Vec<Disc> = (0..300)
+            .map(|i| Disc::new(i as f64 * 0.01, 0.0, 0.1))
+            .collect();
+        assert!(Field::new(&many, 0.0).grid.is_none());
     }
 }

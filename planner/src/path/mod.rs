@@ -31,7 +31,7 @@ pub use surrogate::SmoothCost;
 pub use timed::{Motion, arrival_times};
 
 use crate::optim::Objective;
-use cost::{Blocks, Inflated};
+use cost::{Blocks, Field};
 use ipc_types::{Disc, Point2};
 
 /// Everything the reports need about one decision vector.
@@ -62,7 +62,7 @@ pub struct PathProblem {
     goal: Point2,
     obstacles: Vec<Disc>,
     inflated: Vec<Disc>,
-    prepared: Vec<Inflated>,
+    prepared: Field,
     bounds: [f64; 2],
     params: PathParams,
     /// Dense basis, row-major `samples x (handles + 2)`.
@@ -110,10 +110,7 @@ impl PathProblem {
             goal,
             obstacles: obstacles.to_vec(),
             inflated,
-            prepared: obstacles
-                .iter()
-                .map(|d| Inflated::new(d, params.clearance))
-                .collect(),
+            prepared: Field::new(obstacles, params.clearance),
             bounds,
             params,
             blocks: Blocks::new(&basis, params.handles, start, goal),
