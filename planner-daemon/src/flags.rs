@@ -38,7 +38,7 @@ pub struct PlannerFlags {
     #[arg(long, default_value_t = 100, value_parser = parse_agents)]
     pub agents: usize,
     /// Handling points n (decision vector of 2n numbers): `auto` (the refined variant chooses
-    /// n in 3..=8 from the world, re-deciding as it changes; the paper variant uses 3) or a
+    /// n in 3..=12 from the world, re-deciding as it changes; the paper variant uses 3) or a
     /// number in 1..=64.
     #[arg(long, default_value = "auto", value_parser = parse_handles)]
     pub handles: HandlesArg,

@@ -231,6 +231,18 @@ impl PathProblem {
         }
     }
 
+    /// True when the sample polyline of `z` clears every inflated obstacle (what
+    /// [`PathEval::collision_free`] says, without the rest of [`Self::evaluate`]).
+    pub fn collision_free(&self, z: &[f64]) -> bool {
+        if !self.is_valid(z) {
+            return false;
+        }
+        let mut samples = Vec::with_capacity(self.params.samples);
+        self.samples_into(z, &mut samples);
+        samples.iter().all(|p| p.x.is_finite() && p.y.is_finite())
+            && min_clearance(&samples, &self.inflated) >= 0.0
+    }
+
     /// Handles evenly spaced on the segment start-goal (Yarpiz's first agent), clamped to
     /// the bounds.
     pub fn straight_line(&self) -> Vec<f64> {

@@ -10,6 +10,7 @@
 
 use ipc_types::{Disc, Point2};
 
+use crate::optim::Objective;
 use crate::path::{PathParams, PathProblem};
 
 /// Growths (m) of the obstacles for the routes the choice fits.
@@ -19,7 +20,8 @@ pub const ROUTE_MARGINS: [f64; 2] = [0.05, 0.15];
 pub const LENGTH_TOLERANCE: f64 = 0.01;
 /// The previous n is kept while it qualifies and is at most this much above the choice.
 pub const KEEP_ABOVE: usize = 2;
-/// The default cap of `Handles::Auto`.
+/// The default cap of `Handles::Auto` (tuned on the tune seeds of the `worlds` benchmark:
+/// 8 left the 64-disc worlds with a p90 gap of 25 %, 12 brought it to 9 %).
 pub const AUTO_MAX: usize = 12;
 
 /// The best fit of `routes` with `n` handling points: `(qualifies, collision-free length)`.
@@ -34,8 +36,10 @@ fn try_n(
     bounds: [f64; 2],
     params: PathParams,
 ) -> (bool, Option<f64>) {
+    // The still world's cost: a clear fit's cost is its length.
     let p = PathParams {
         handles: n,
+        motion: None,
         ..params
     };
     let Ok(problem) = PathProblem::new(start, goal, obstacles, bounds, p) else {
@@ -43,9 +47,13 @@ fn try_n(
     };
     let mut best: Option<f64> = None;
     for route in routes {
-        let e = problem.evaluate(&problem.fit(route));
-        if e.collision_free && best.is_none_or(|l| e.length < l) {
-            best = Some(e.length);
+        let z = problem.fit(route);
+        // A clear polyline has no sample inside an obstacle: its cost is its length.
+        if problem.collision_free(&z) {
+            let length = problem.cost(&z);
+            if best.is_none_or(|l| length < l) {
+                best = Some(length);
+            }
         }
     }
     (

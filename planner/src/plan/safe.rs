@@ -12,6 +12,7 @@ use std::fmt;
 use ipc_types::{Disc, Point2};
 
 use crate::exact::ExactSolver;
+use crate::optim::Objective;
 use crate::path::{PathEval, PathParams, PathProblem};
 
 /// Extra inflations (m) of the exact route the constructive fallback tries, smallest first.
@@ -72,19 +73,23 @@ impl fmt::Display for Shortfall {
     }
 }
 
-/// The cheapest collision-free candidate on `report`, with its evaluation.
+/// The cheapest collision-free candidate on `report`, with its evaluation: the candidates in
+/// the order of their cost (the fast kernel), the first whose polyline clears.
 pub fn best_free<'a>(
     report: &PathProblem,
     candidates: impl IntoIterator<Item = &'a Vec<f64>>,
 ) -> Option<(Vec<f64>, PathEval)> {
-    let mut best: Option<(&Vec<f64>, PathEval)> = None;
-    for z in candidates {
-        let e = report.evaluate(z);
-        if e.collision_free && best.as_ref().is_none_or(|(_, b)| e.cost < b.cost) {
-            best = Some((z, e));
-        }
-    }
-    best.map(|(z, e)| (z.clone(), e))
+    let mut ranked: Vec<(f64, &Vec<f64>)> = candidates
+        .into_iter()
+        .map(|z| (report.cost(z), z))
+        .filter(|(c, _)| c.is_finite())
+        .collect();
+    ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+    ranked
+        .into_iter()
+        .find(|(_, z)| report.collision_free(z))
+        .map(|(_, z)| (z.clone(), report.evaluate(z)))
+        .filter(|(_, e)| e.collision_free)
 }
 
 /// A collision-free answer built from the exact route: for each margin of
@@ -122,8 +127,8 @@ pub fn construct(
         let problem = PathProblem::new(start, goal, obstacles, bounds, p).ok()?;
         for route in &routes {
             let z = problem.fit(route);
-            let e = problem.evaluate(&z);
-            if e.collision_free {
+            if problem.collision_free(&z) {
+                let e = problem.evaluate(&z);
                 return Some((problem, z, e));
             }
         }
