@@ -51,9 +51,7 @@ fn auto_handles_pass_a_slalom_that_three_cannot() {
     // Three handling points cannot follow the route: the constructive fit needs more.
     let (p, _, _) = construct(
         &mut planner::exact::ExactSolver::default(),
-        world.start,
-        world.goal,
-        &discs,
+        &world,
         &discs,
         [-10.0, 10.0],
         PathParams::default(),
@@ -171,7 +169,7 @@ proptest! {
         prop_assert_eq!(plan.shortfall.is_none(), clear);
         let fallback = construct(
             &mut planner::exact::ExactSolver::default(),
-            w.start, w.goal, &w.obstacles, &w.obstacles, [-10.0, 10.0], params, params.handles,
+            &world, &w.obstacles, [-10.0, 10.0], params, params.handles,
         );
         if let Some((_, _, e)) = fallback {
             prop_assert!(e.collision_free);

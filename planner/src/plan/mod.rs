@@ -290,9 +290,7 @@ impl Planner {
                 eval = ef;
             } else if let Some((p, zf, ef)) = safe::construct(
                 &mut self.exact,
-                world.start,
-                world.goal,
-                world.obstacles,
+                world,
                 &inflated,
                 self.cfg.bounds,
                 params,

@@ -15,6 +15,8 @@ use crate::exact::ExactSolver;
 use crate::optim::Objective;
 use crate::path::{PathEval, PathParams, PathProblem};
 
+use super::World;
+
 /// Extra inflations (m) of the exact route the constructive fallback tries, smallest first.
 pub const FALLBACK_MARGINS: [f64; 5] = [0.01, 0.03, 0.08, 0.2, 0.4];
 /// Largest number of handling points the constructive fallback fits.
@@ -92,21 +94,21 @@ pub fn best_free<'a>(
         .filter(|(_, e)| e.collision_free)
 }
 
-/// A collision-free answer built from the exact route: for each margin of
-/// [`FALLBACK_MARGINS`], the exact shortest path among `inflated` grown by it; for n from
+/// A collision-free answer on `world` built from the exact route: for each margin of
+/// [`FALLBACK_MARGINS`], the exact shortest path among `inflated` (the world's obstacles grown
+/// by the clearance) grown by it; for n from
 /// `from` up to [`FALLBACK_MAX_HANDLES`], the least-squares fit of each route with n handling
 /// points; the first fit whose polyline clears `inflated` wins (the fewest handling points,
 /// then the smallest margin). Returns the problem of that n, the fit and its evaluation.
 pub fn construct(
     exact: &mut ExactSolver,
-    start: Point2,
-    goal: Point2,
-    obstacles: &[Disc],
+    world: &World<'_>,
     inflated: &[Disc],
     bounds: [f64; 2],
     params: PathParams,
     from: usize,
 ) -> Option<(PathProblem, Vec<f64>, PathEval)> {
+    let (start, goal, obstacles) = (world.start, world.goal, world.obstacles);
     let routes: Vec<Vec<Point2>> = FALLBACK_MARGINS
         .iter()
         .filter_map(|&m| {
