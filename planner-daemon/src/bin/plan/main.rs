@@ -18,9 +18,9 @@ use node_runtime::BadInput;
 use node_runtime::cli::{WorldArgs, parse_vector};
 use planner::exact::shortest_path;
 use planner::optim::Budget;
-use planner::path::{PathEval, PathProblem};
+use planner::path::{MAX_HANDLES, PathEval, PathProblem};
 use planner::plan::{Plan, Planner, Variant, World};
-use planner_daemon::flags::{POINT_ROBOT_CLEARANCE, PlannerFlags};
+use planner_daemon::flags::{HandlesArg, POINT_ROBOT_CLEARANCE, PlannerFlags};
 use serde_json::{Value, json};
 
 /// Plan one collision-free path with the hybrid HHO-AVOA (or a baseline) on a scenario.
@@ -92,7 +92,15 @@ fn run(args: &Args) -> anyhow::Result<()> {
         .map(|sp| sp.length);
 
     if let Some(Decision(z)) = &args.evaluate {
-        let problem = PathProblem::new(start, goal, &scenario.obstacles, cfg.bounds, cfg.path)
+        // With `--handles auto`, the vector's length says n (an even count of 2..=128).
+        let mut params = cfg.path;
+        if args.planner.handles == HandlesArg::Auto
+            && z.len() % 2 == 0
+            && (1..=MAX_HANDLES).contains(&(z.len() / 2))
+        {
+            params.handles = z.len() / 2;
+        }
+        let problem = PathProblem::new(start, goal, &scenario.obstacles, cfg.bounds, params)
             .map_err(|e| BadInput::new("--scenario", e))?;
         if z.len() != problem.dim() {
             return Err(BadInput::new(
@@ -101,7 +109,7 @@ fn run(args: &Args) -> anyhow::Result<()> {
                     "needs {} numbers (x1..x{n},y1..y{n}), got {}",
                     problem.dim(),
                     z.len(),
-                    n = cfg.path.handles
+                    n = params.handles
                 ),
             )
             .into());
