@@ -403,3 +403,52 @@ fn plan_times_summarise_p50_max_and_overruns() {
         "exactly +5 ms is no overrun"
     );
 }
+
+/// Walls of touching discs, alternately from below and above, between (-9, 0) and (9, 0).
+fn slalom(seq: u64) -> ObstacleSnapshot {
+    let mut discs = Vec::new();
+    for (i, x) in [-6.0, -2.0, 2.0, 6.0].into_iter().enumerate() {
+        let sign = if i % 2 == 0 { -1.0 } else { 1.0 };
+        let mut y = -10.0 + 0.6;
+        while y < 1.5 {
+            discs.push(Disc::new(x, sign * y, 0.6));
+            y += 1.0;
+        }
+    }
+    ObstacleSnapshot::from_slice(header(seq), &discs).unwrap()
+}
+
+#[test]
+fn the_handling_points_are_re_decided_when_the_world_changes() {
+    let cfg = PlannerConfig {
+        path: PathParams {
+            clearance: 0.3,
+            ..PathParams::default()
+        },
+        agents: 40,
+        ..PlannerConfig::default()
+    };
+    let mut sut = Replanner::new(
+        Planner::new(cfg, 2).unwrap(),
+        Budget::Evaluations(6_000),
+        Point2::new(-9.0, 0.0),
+        Point2::new(9.0, 0.0),
+    );
+    let open = ObstacleSnapshot::from_slice(header(0), &[Disc::new(0.0, 4.0, 1.0)]).unwrap();
+    let mut chosen = Vec::new();
+    for (seq, snap) in [(0, open), (1, slalom(1)), (2, open)] {
+        let snap = ObstacleSnapshot {
+            header: header(seq),
+            ..snap
+        };
+        sut.accept_snapshot(&snap, NOW).unwrap();
+        let attempt = sut.plan().expect("planning expected");
+        let n = attempt.result.as_ref().map(|p| p.handles()).unwrap();
+        let c = sut.finish(&attempt, header(seq));
+        assert_eq!(c.msg.status, PATH_OK, "snapshot {seq}, n = {n}");
+        chosen.push(n);
+    }
+    assert_eq!(chosen[0], 3, "{chosen:?}");
+    assert!(chosen[1] > 3, "{chosen:?}");
+    assert!(chosen[2] <= chosen[1], "{chosen:?}");
+}
