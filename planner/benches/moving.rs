@@ -28,8 +28,14 @@ fn problem(motion: Option<Motion>) -> PathProblem {
     };
     // 0.35 m from obstacle 2's inflated edge (centre (1, 0), radius 1.2 + 0.3).
     let start = Point2::new(-0.85, 0.0);
-    PathProblem::new(start, Point2::new(3.0, 1.5), &PAPER_DYNAMIC, [-10.0, 10.0], params)
-        .expect("valid problem")
+    PathProblem::new(
+        start,
+        Point2::new(3.0, 1.5),
+        &PAPER_DYNAMIC,
+        [-10.0, 10.0],
+        params,
+    )
+    .expect("valid problem")
 }
 
 fn moving(c: &mut Criterion) {
@@ -49,10 +55,20 @@ fn moving(c: &mut Criterion) {
     let line = still.straight_line();
     let mut g = c.benchmark_group("moving");
     g.bench_function("still/random", |b| {
-        b.iter(|| vectors.iter().map(|z| still.cost(black_box(z))).sum::<f64>())
+        b.iter(|| {
+            vectors
+                .iter()
+                .map(|z| still.cost(black_box(z)))
+                .sum::<f64>()
+        })
     });
     g.bench_function("timed/random", |b| {
-        b.iter(|| vectors.iter().map(|z| timed.cost(black_box(z))).sum::<f64>())
+        b.iter(|| {
+            vectors
+                .iter()
+                .map(|z| timed.cost(black_box(z)))
+                .sum::<f64>()
+        })
     });
     g.bench_function("still/straight_line", |b| {
         b.iter(|| still.cost(black_box(&line)))

@@ -58,7 +58,10 @@ fn check(path: &[Point2], pose: Pose2, tol: f64) {
         );
         compared += 1;
     }
-    assert!(compared >= path.len() / 2, "only {compared} samples reached");
+    assert!(
+        compared >= path.len() / 2,
+        "only {compared} samples reached"
+    );
 }
 
 #[test]
@@ -81,6 +84,8 @@ fn arrival_times_match_the_follower_on_an_arc() {
 
 #[test]
 fn arrival_times_include_the_turn_in_place_of_a_path_behind_the_robot() {
-    let line: Vec<Point2> = (0..60).map(|i| Point2::new(-0.05 * i as f64, 0.0)).collect();
+    let line: Vec<Point2> = (0..60)
+        .map(|i| Point2::new(-0.05 * i as f64, 0.0))
+        .collect();
     check(&line, Pose2::new(0.0, 0.0, 0.0), 0.25);
 }

@@ -6,6 +6,7 @@ mod support;
 mod bad_input;
 mod bad_messages;
 mod bad_recordings;
+mod bridge;
 mod deploy;
 mod faults;
 mod hop;

@@ -157,7 +157,9 @@ fn python_controller_replaces_robot_sim_and_reaches_the_goal() {
         miss <= 0.06 && last.distance_m > 8.0,
         "{miss} m from the goal: {last:?}"
     );
-    let idle = planner_log.iter().any(|l| l.contains("goal reached: watching for threats"));
+    let idle = planner_log
+        .iter()
+        .any(|l| l.contains("goal reached: watching for threats"));
     let rejects: Vec<_> = planner_log
         .iter()
         .filter(|l| l.contains("rejected"))

@@ -19,6 +19,12 @@
 //! and drains it on wake, as the daemons do (the hop includes the OS wake-up);
 //! [`WaitMode::Spin`] busy-polls the same `Inbox::drain` without sleeping (iceoryx2's own
 //! cost, plus the notify syscall of `Topic::send`; burns a CPU per process while it runs).
+//!
+//! With [`HopConfig::bridge`], every wait mode is measured twice: in one domain (`local`) and
+//! with the echo in a second domain (`bridge`), joined by two `bridge` processes over Zenoh on
+//! a loopback TCP port: the main side's bridge exports the pings and imports the pongs, the
+//! echo side's the reverse, so each hop crosses both bridges (iceoryx2 → Zenoh → iceoryx2).
+//! The difference of the two is what a bridged hop adds.
 
 mod probe;
 mod report;
@@ -123,6 +129,8 @@ pub struct HopConfig {
     pub pong_timeout: Duration,
     /// This program, to start as the echo (`--echo PREFIX NS`).
     pub exe: PathBuf,
+    /// Also measure each mode across two bridges (the `bridge` binary beside this one).
+    pub bridge: bool,
 }
 
 /// Why a hop run failed.
@@ -172,13 +180,16 @@ pub fn run(cfg: &HopConfig) -> Result<HopReport, HopError> {
     if let Some([cpu, _]) = cfg.pin {
         pin_to_cpu(cpu).map_err(|source| HopError::Pin { cpu, source })?;
     }
-    let mut modes = Vec::with_capacity(cfg.modes.len());
+    let mut modes = Vec::with_capacity(cfg.modes.len() * 2);
+    let links: &[bool] = if cfg.bridge { &[false, true] } else { &[false] };
     for &wait in &cfg.modes {
-        modes.push(match cfg.message {
-            MessageKind::State => measure::<RobotState>(cfg, wait)?,
-            MessageKind::Obstacles => measure::<ObstacleSnapshot>(cfg, wait)?,
-            MessageKind::Path => measure::<PlannedPath>(cfg, wait)?,
-        });
+        for &bridged in links {
+            modes.push(match cfg.message {
+                MessageKind::State => measure::<RobotState>(cfg, wait, bridged)?,
+                MessageKind::Obstacles => measure::<ObstacleSnapshot>(cfg, wait, bridged)?,
+                MessageKind::Path => measure::<PlannedPath>(cfg, wait, bridged)?,
+            });
+        }
     }
     Ok(HopReport {
         message: cfg.message.name(),
@@ -295,11 +306,53 @@ fn histogram() -> Histogram<u64> {
     Histogram::new_with_bounds(1, 60_000_000_000, 3).expect("valid bounds")
 }
 
-/// One mode: a fresh domain and namespace, an echo process, handshake, warm-up, measurement.
-fn measure<T: Probe>(cfg: &HopConfig, wait: WaitMode) -> Result<ModeReport, HopError> {
-    // Declared first so it is dropped last, after the node and the echo are gone.
+/// The two bridges of a bridged run: the main side's (domain `main`, listening on a free
+/// loopback port, exporting the pings) and the echo side's (domain `echo`, exporting the
+/// pongs); each waited for until "ready".
+fn start_bridges<T: Probe>(main: &str, echo: &str, ns: &str) -> Result<[Proc; 2], HopError> {
+    let port = crate::proc::free_port().map_err(HopError::Spawn)?;
+    let endpoint = format!("tcp/127.0.0.1:{port}");
+    let ping = format!("{}/{}", ping_namespace(ns), T::TOPIC);
+    let pong = format!("{}/{}", pong_namespace(ns), T::TOPIC);
+    let side = |name: &str, prefix: &str, link: &str, export: &str, import: &str| {
+        let mut cmd = Command::new(crate::proc::bin("bridge"));
+        cmd.args(["--namespace", ns, "--iox-prefix", prefix])
+            .args([link, &endpoint, "--export", export, "--import", import]);
+        let p = Proc::spawn(name, cmd, false).map_err(HopError::Spawn)?;
+        if !p.wait_for_line("ready", ECHO_START_TIMEOUT) {
+            return Err(HopError::EchoNotReady {
+                status: format!("{name} not ready"),
+                output: p.output().join(" | "),
+            });
+        }
+        Ok(p)
+    };
+    let a = side("bridge-main", main, "--listen", &ping, &pong)?;
+    let b = side("bridge-echo", echo, "--connect", &pong, &ping)?;
+    Ok([a, b])
+}
+
+/// One mode: a fresh domain and namespace (bridged: a second domain for the echo, and the two
+/// bridges), an echo process, handshake, warm-up, measurement.
+fn measure<T: Probe>(
+    cfg: &HopConfig,
+    wait: WaitMode,
+    bridged: bool,
+) -> Result<ModeReport, HopError> {
+    // Declared first so they are dropped last, after the nodes, the bridges and the echo.
     let domain = PrivateDomain::new("hop")?;
+    let echo_domain = PrivateDomain::new("hop_echo")?;
     let ns = unique_name("hop");
+    let echo_prefix = if bridged {
+        echo_domain.prefix()
+    } else {
+        domain.prefix()
+    };
+    let _bridges = if bridged {
+        Some(start_bridges::<T>(domain.prefix(), echo_prefix, &ns)?)
+    } else {
+        None
+    };
     let node = open_node("hop", domain.config())?;
     let pongs = Inbox::<T>::open(&node, &pong_namespace(&ns))?;
     let waitset = WaitSetBuilder::new()
@@ -317,7 +370,7 @@ fn measure<T: Probe>(cfg: &HopConfig, wait: WaitMode) -> Result<ModeReport, HopE
     };
 
     let mut cmd = Command::new(&cfg.exe);
-    cmd.args(["--echo", domain.prefix(), &ns]).args([
+    cmd.args(["--echo", echo_prefix, &ns]).args([
         "--message",
         cfg.message.name(),
         "--wait",
@@ -379,6 +432,7 @@ fn measure<T: Probe>(cfg: &HopConfig, wait: WaitMode) -> Result<ModeReport, HopE
     echo.terminate(ECHO_STOP_TIMEOUT);
     Ok(ModeReport {
         wait: wait.name(),
+        link: if bridged { "bridge" } else { "local" },
         lost,
         figures: vec![
             Figure::from_ns("ping_hop", &ping),

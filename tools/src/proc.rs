@@ -26,7 +26,7 @@ pub fn profile_dir() -> PathBuf {
 }
 
 /// Every binary of the workspace a tool or a test may start, and its package.
-pub const BINARIES: [(&str, &str); 10] = [
+pub const BINARIES: [(&str, &str); 11] = [
     DAEMONS[0],
     DAEMONS[1],
     DAEMONS[2],
@@ -37,6 +37,7 @@ pub const BINARIES: [(&str, &str); 10] = [
     ("record", "tools"),
     ("replay", "tools"),
     ("montecarlo", "study"),
+    ("bridge", "bridge"),
 ];
 
 static BUILD: Once = Once::new();
@@ -59,6 +60,15 @@ pub fn bin(name: &str) -> PathBuf {
 /// sets `CARGO`), so `launch` never starts stale binaries. A no-op when they are fresh.
 pub fn refresh_daemons() {
     REFRESH.call_once(|| build(&profile_dir(), &DAEMONS));
+}
+
+/// Like [`refresh_daemons`], and the bridge too (`launch --split`, `soak --split`).
+pub fn refresh_daemons_and_bridge() {
+    REFRESH.call_once(|| {
+        let mut bins = DAEMONS.to_vec();
+        bins.push(("bridge", "bridge"));
+        build(&profile_dir(), &bins);
+    });
 }
 
 /// `cargo build --bins` of the packages of `bins`, in the profile of `dir`; nothing outside
@@ -299,6 +309,13 @@ fn terminate_with_parent(cmd: &mut Command) {
             Ok(())
         });
     }
+}
+
+/// A TCP port on 127.0.0.1 that was free a moment ago (bound to port 0, then released), for a
+/// test's or a tool's own loopback link: parallel runs do not collide.
+pub fn free_port() -> std::io::Result<u16> {
+    let listener = std::net::TcpListener::bind(("127.0.0.1", 0))?;
+    Ok(listener.local_addr()?.port())
 }
 
 /// Sends `signal` to `pid`.

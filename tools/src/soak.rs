@@ -24,7 +24,7 @@ use anyhow::{Context, Result};
 use ipc_types::now_ns;
 
 use crate::observer::{Ended, ObserverConfig, Record, observe};
-use crate::proc::{DAEMONS, describe};
+use crate::proc::describe;
 use crate::record::{RecordConfig, Recorder};
 use crate::system::{System, SystemConfig};
 use figures::Figures;
@@ -230,7 +230,9 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
             soak.sample();
         }
         if let Some((name, status)) = system.exited() {
-            let i = DAEMONS.iter().position(|(n, _)| *n == name).unwrap_or(0);
+            let i = (system.procs.iter())
+                .position(|p| p.name() == name)
+                .unwrap_or(0);
             soak.crash = Some((
                 i,
                 format!("{name} exited during the soak ({})", describe(status)),

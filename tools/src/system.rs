@@ -1,4 +1,7 @@
-//! The three daemons as child processes of one namespace and iceoryx2 domain.
+//! The three daemons as child processes of one namespace and iceoryx2 domain, or, split
+//! ([`Split`]), as two domains joined by two bridges over Zenoh on loopback: the feed and
+//! the planner in the planner's domain, the simulator in the robot's (the two-host set-up on
+//! one machine).
 
 use std::path::PathBuf;
 use std::process::{Command, ExitStatus};
@@ -33,6 +36,38 @@ pub struct SystemConfig {
     /// only the supervisor (which then stops them). (Every child of [`Proc::spawn`] also
     /// gets SIGTERM when the supervisor's spawning thread dies, so none outlives it.)
     pub detach: bool,
+    /// Run split: the feed and the planner in [`Split::planner_prefix`], the simulator in
+    /// `prefix` (the robot's domain, where observers look), a bridge in each.
+    pub split: Option<Split>,
+}
+
+/// The two-domain set-up of [`SystemConfig::split`].
+#[derive(Debug, Clone)]
+pub struct Split {
+    /// The iceoryx2 prefix of the feed, the planner and the planner-side bridge.
+    pub planner_prefix: String,
+    /// The loopback TCP port the planner-side bridge listens on.
+    pub port: u16,
+    /// Extra flags of each bridge: planner side, robot side.
+    pub extra: [Vec<String>; 2],
+}
+
+/// Index of the planner-side bridge in [`System::procs`] (split only).
+pub const PLANNER_BRIDGE: usize = 3;
+/// Index of the robot-side bridge in [`System::procs`] (split only).
+pub const ROBOT_BRIDGE: usize = 4;
+/// What the planner side sends to the robot side.
+pub const PLANNER_EXPORTS: &str = "obstacles,path";
+/// What the robot side sends to the planner side.
+pub const ROBOT_EXPORTS: &str = "robot_state,goal";
+
+/// The name of process `index` of a system (0 feed, 1 planner, 2 sim, 3 and 4 bridges).
+pub fn proc_name(index: usize) -> &'static str {
+    match index {
+        PLANNER_BRIDGE => "bridge-planner",
+        ROBOT_BRIDGE => "bridge-robot",
+        i => crate::proc::DAEMONS[i].0,
+    }
 }
 
 impl SystemConfig {
@@ -49,17 +84,59 @@ impl SystemConfig {
             ready_timeout: Duration::from_secs(20),
             pin_cpu: [None; 3],
             detach: false,
+            split: None,
         }
     }
 
-    /// The command line of daemon `index` (0 feed, 1 planner, 2 sim).
+    /// How many processes the system has: 3, or 5 split.
+    pub fn procs(&self) -> usize {
+        if self.split.is_some() { 5 } else { 3 }
+    }
+
+    /// The iceoryx2 prefix of process `index` (split: the planner's for the feed, the
+    /// planner and the planner-side bridge).
+    pub fn prefix_of(&self, index: usize) -> Option<&str> {
+        match (&self.split, index) {
+            (Some(s), 0 | 1 | PLANNER_BRIDGE) => Some(&s.planner_prefix),
+            _ => self.prefix.as_deref(),
+        }
+    }
+
+    /// The command line of a bridge (split only): `PLANNER_BRIDGE` or `ROBOT_BRIDGE`.
+    fn bridge_command(&self, split: &Split, index: usize) -> Command {
+        let mut cmd = Command::new(bin("bridge"));
+        cmd.args(["--namespace", &self.namespace]);
+        if let Some(p) = self.prefix_of(index) {
+            cmd.args(["--iox-prefix", p]);
+        }
+        let endpoint = format!("tcp/127.0.0.1:{}", split.port);
+        let (link, export, import) = if index == PLANNER_BRIDGE {
+            ("--listen", PLANNER_EXPORTS, ROBOT_EXPORTS)
+        } else {
+            ("--connect", ROBOT_EXPORTS, PLANNER_EXPORTS)
+        };
+        cmd.args([link, &endpoint, "--export", export, "--import", import]);
+        cmd.args(&split.extra[index - PLANNER_BRIDGE]);
+        if self.detach {
+            std::os::unix::process::CommandExt::process_group(&mut cmd, 0);
+        }
+        cmd
+    }
+
+    /// The command line of process `index` (0 feed, 1 planner, 2 sim; split: 3 the
+    /// planner-side bridge, 4 the robot-side bridge).
     pub fn command(&self, index: usize) -> Command {
+        if let Some(split) = &self.split
+            && index >= PLANNER_BRIDGE
+        {
+            return self.bridge_command(split, index);
+        }
         let name = crate::proc::DAEMONS[index].0;
         let mut cmd = Command::new(bin(name));
         cmd.arg("--scenario")
             .arg(&self.scenario)
             .args(["--namespace", &self.namespace]);
-        if let Some(p) = &self.prefix {
+        if let Some(p) = self.prefix_of(index) {
             cmd.args(["--iox-prefix", p]);
         }
         match index {
@@ -85,27 +162,28 @@ impl SystemConfig {
 
 /// The running daemons; dropping it terminates and reaps them.
 pub struct System {
-    /// feed, planner, sim.
+    /// feed, planner, sim (split: then the planner-side and the robot-side bridge).
     pub procs: Vec<Proc>,
     cfg: SystemConfig,
 }
 
 impl System {
-    /// Starts the feed, the planner and the simulator, and waits until each said "ready".
+    /// Starts the feed, the planner and the simulator (split: and the two bridges), and waits
+    /// until each said "ready".
     pub fn start(cfg: &SystemConfig) -> Result<System> {
         let mut sys = System {
-            procs: Vec::with_capacity(3),
+            procs: Vec::with_capacity(cfg.procs()),
             cfg: cfg.clone(),
         };
-        for i in 0..3 {
+        for i in 0..cfg.procs() {
             sys.spawn(i)?;
         }
         Ok(sys)
     }
 
-    /// (Re)starts daemon `index` and waits for its "ready" line.
+    /// (Re)starts process `index` and waits for its "ready" line.
     pub fn spawn(&mut self, index: usize) -> Result<()> {
-        let name = crate::proc::DAEMONS[index].0;
+        let name = proc_name(index);
         let proc = Proc::spawn(name, self.cfg.command(index), self.cfg.echo)?;
         let deadline = Instant::now() + self.cfg.ready_timeout;
         let proc = if index < self.procs.len() {

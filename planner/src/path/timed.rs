@@ -275,7 +275,14 @@ mod tests {
             ..PathParams::default()
         };
         let obstacles = [Disc::new(1.0, 0.0, 1.2), Disc::new(-2.0, 2.0, 1.5)];
-        PathProblem::new(start, Point2::new(3.0, 1.5), &obstacles, [-10.0, 10.0], params).unwrap()
+        PathProblem::new(
+            start,
+            Point2::new(3.0, 1.5),
+            &obstacles,
+            [-10.0, 10.0],
+            params,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -286,7 +293,10 @@ mod tests {
         for _ in 0..200 {
             let z: Vec<f64> = (0..6).map(|_| rng.random_range(-4.0..4.0)).collect();
             let (fast, plain) = (sut.cost(&z), sut.evaluate(&z).cost);
-            assert!((fast - plain).abs() <= 1e-9 * plain.max(1.0), "{fast} vs {plain}");
+            assert!(
+                (fast - plain).abs() <= 1e-9 * plain.max(1.0),
+                "{fast} vs {plain}"
+            );
         }
     }
 
@@ -299,7 +309,10 @@ mod tests {
         let t = timed.evaluate(&at_it);
         let s = still.evaluate(&at_it);
         assert!(t.violation > s.violation && t.cost > s.cost, "{t:?} {s:?}");
-        assert_eq!(t.min_clearance, s.min_clearance, "clearance is the snapshot's");
+        assert_eq!(
+            t.min_clearance, s.min_clearance,
+            "clearance is the snapshot's"
+        );
         // Far from every obstacle the two worlds cost the same, bit for bit.
         let far = Point2::new(-8.0, -8.0);
         let (timed, still) = (problem(Some(MOTION), far), problem(None, far));

@@ -3,8 +3,11 @@
 //!
 //! ```text
 //! cargo run --release --bin hop -- [--message state|obstacles|path] [--wait waitset|spin|both]
-//!     [--rate-hz HZ] [--count N] [--warmup N] [--pin CPU_A,CPU_B] [--json]
+//!     [--rate-hz HZ] [--count N] [--warmup N] [--pin CPU_A,CPU_B] [--bridge] [--json]
 //! ```
+//! `--bridge` measures every wait mode twice: in one domain, and with the echo in a second
+//! domain joined by two `bridge` processes over Zenoh on loopback (the added latency of a
+//! bridged hop is the difference).
 //! Prints ping_hop, pong_hop, round_trip and echo_turnaround (count, p50, p90, p99, p99.9,
 //! max in µs) per wait mode. Exit 0 on success, 1 on a runtime failure (or lost pongs), 2
 //! for bad flags.
@@ -41,6 +44,9 @@ struct Args {
     /// A ping whose pong takes longer than this is counted lost (ms, > 0).
     #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
     timeout_ms: u64,
+    /// Also measure each wait mode across two bridges (Zenoh over loopback TCP).
+    #[arg(long)]
+    bridge: bool,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     json: bool,
@@ -130,6 +136,7 @@ fn main() -> ExitCode {
         pin: args.pin,
         pong_timeout: Duration::from_millis(args.timeout_ms),
         exe,
+        bridge: args.bridge,
     };
     let report = match hop::run(&cfg) {
         Ok(r) => r,

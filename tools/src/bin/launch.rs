@@ -3,8 +3,12 @@
 //!
 //! ```text
 //! cargo run --release --bin launch -- [--scenario FILE] [--budget-ms MS] [--seed K] [--timeout-s S] [--json]
-//!     [--record FILE.mcap] [--svg FILE.svg]
+//!     [--record FILE.mcap] [--svg FILE.svg] [--split [--port PORT]]
 //! ```
+//! `--split` runs the system as two iceoryx2 domains on this machine, as it would run on two
+//! hosts: the feed and the planner in `<P>planner_`, the simulator in `<P>robot_` (`P` the
+//! `--iox-prefix`, default `replan_`), a `bridge` in each, linked by Zenoh over
+//! `tcp/127.0.0.1:PORT` (default 7447). The summary is observed from the robot's domain.
 //! `--record` records every topic into an MCAP file (`tools::record`); `--svg` draws the run
 //! (`tools::look`), from that recording or from a temporary one.
 //! Exit 0 when the goal was reached, 1 otherwise (timeout, a crashed daemon, a start-up
@@ -17,8 +21,8 @@ use std::time::Duration;
 use clap::Parser;
 use ipc_types::scenario::Scenario;
 use tools::launch::{default_scenario, print_human, run};
-use tools::proc::{refresh_daemons, unique_name};
-use tools::system::SystemConfig;
+use tools::proc::{refresh_daemons, refresh_daemons_and_bridge, unique_name};
+use tools::system::{Split, SystemConfig};
 
 /// Launch the three daemons locally and drive the robot to its goal.
 #[derive(Debug, Parser)]
@@ -54,6 +58,13 @@ struct Args {
     /// Draw the run (trajectory, obstacles, paths, timeline) into this SVG file.
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// Two iceoryx2 domains joined by two bridges over Zenoh on loopback (feed + planner in
+    /// one, the simulator in the other).
+    #[arg(long)]
+    split: bool,
+    /// The loopback TCP port of the Zenoh link of --split.
+    #[arg(long, default_value_t = 7447, requires = "split", value_parser = clap::value_parser!(u16).range(1..))]
+    port: u16,
 }
 
 /// Draws the recording `file` into `svg`.
@@ -83,13 +94,26 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    refresh_daemons();
+    if args.split {
+        refresh_daemons_and_bridge();
+    } else {
+        refresh_daemons();
+    }
     let scenario_path = scenario_path.canonicalize().unwrap_or(scenario_path);
     let mut cfg = SystemConfig::new(
         scenario_path,
         args.namespace.as_deref().unwrap_or(&scenario.name),
     );
     cfg.prefix = args.iox_prefix.clone();
+    if args.split {
+        let base = args.iox_prefix.as_deref().unwrap_or("replan_");
+        cfg.prefix = Some(format!("{base}robot_"));
+        cfg.split = Some(Split {
+            planner_prefix: format!("{base}planner_"),
+            port: args.port,
+            extra: Default::default(),
+        });
+    }
     cfg.seed = args.seed;
     cfg.budget_ms = args.budget_ms;
     cfg.echo = args.verbose;

@@ -4,8 +4,11 @@
 //! ```text
 //! cargo run --release --bin soak -- --scenario FILE --duration-s S [--budget-ms MS]
 //!     [--period-ms P] [--obstacles K] [--max-step M] [--out DIR] [--max-p99-ms X]
-//!     [--max-overruns N] [--pin-planner CPU] [--record FILE.mcap]
+//!     [--max-overruns N] [--pin-planner CPU] [--record FILE.mcap] [--split [--port PORT]]
 //! ```
+//! `--split` soaks the two-domain set-up of `launch --split` (feed + planner in one iceoryx2
+//! domain, the simulator and this monitor in the other, two bridges over Zenoh on loopback;
+//! the bridges are reported like the daemons; the file census counts the robot's domain).
 //! `--record` records every topic into an MCAP file (a recorder thread in this process, one
 //! more subscriber; its CPU counts in the monitor's figure).
 //! Exit 0 when every daemon survived and every threshold held, 1 when a daemon crashed, a
@@ -89,6 +92,12 @@ struct Args {
     /// Record every topic of the soak into this MCAP file.
     #[arg(long)]
     record: Option<PathBuf>,
+    /// Two domains joined by two bridges over Zenoh on loopback (see `launch --split`).
+    #[arg(long)]
+    split: bool,
+    /// The loopback TCP port of --split's Zenoh link (default: a free one).
+    #[arg(long, requires = "split", value_parser = clap::value_parser!(u16).range(1..))]
+    port: Option<u16>,
 }
 
 fn positive(s: &str) -> Result<f64, String> {
@@ -151,7 +160,11 @@ fn main() -> ExitCode {
             ));
         }
     }
-    refresh_daemons();
+    if args.split {
+        tools::proc::refresh_daemons_and_bridge();
+    } else {
+        refresh_daemons();
+    }
     let path = path.canonicalize().unwrap_or(path);
     let namespace = args
         .namespace
@@ -164,6 +177,20 @@ fn main() -> ExitCode {
             .clone()
             .unwrap_or_else(|| format!("{}_", unique_name("soak"))),
     );
+    if args.split {
+        let port = match args.port.map_or_else(tools::proc::free_port, Ok) {
+            Ok(p) => p,
+            Err(e) => {
+                eprintln!("soak: error: no free loopback port: {e}");
+                return ExitCode::from(1);
+            }
+        };
+        system.split = Some(tools::system::Split {
+            planner_prefix: format!("{}planner_", system.prefix.clone().unwrap_or_default()),
+            port,
+            extra: Default::default(),
+        });
+    }
     system.seed = args.seed;
     system.budget_ms = args.budget_ms;
     system.echo = args.verbose;

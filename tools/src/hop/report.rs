@@ -46,6 +46,9 @@ impl Figure {
 pub struct ModeReport {
     /// `waitset` or `spin`.
     pub wait: &'static str,
+    /// `local` (one iceoryx2 domain) or `bridge` (two domains joined by two bridges over
+    /// Zenoh on loopback: every hop crosses both bridges).
+    pub link: &'static str,
     /// Pings whose pong did not come back within the timeout.
     pub lost: u64,
     /// ping_hop, pong_hop, round_trip, echo_turnaround.
@@ -83,7 +86,11 @@ pub fn table(r: &HopReport) -> String {
         r.message, r.bytes, r.rate_hz, r.count, r.warmup
     );
     for m in &r.modes {
-        let _ = writeln!(s, "\nwait = {} (lost {})", m.wait, m.lost);
+        let _ = writeln!(
+            s,
+            "\nwait = {}, link = {} (lost {})",
+            m.wait, m.link, m.lost
+        );
         let _ = writeln!(
             s,
             "{:<16} {:>6} {:>9} {:>9} {:>9} {:>9} {:>9}",
@@ -124,6 +131,7 @@ mod tests {
             pin: Some([0, 1]),
             modes: vec![ModeReport {
                 wait: "spin",
+                link: "local",
                 lost: 0,
                 figures: vec![f],
             }],
