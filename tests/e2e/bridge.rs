@@ -244,7 +244,7 @@ fn bad_bytes_from_a_zenoh_peer_are_rejected_counted_and_not_published() {
         .find(|l| l.contains("stopped"))
         .unwrap_or_else(|| panic!("no final counts: {out:?}"));
     for part in [
-        "wrong_size=4",
+        "wrong_size=4", // 17 B, size + 1, 3 B on obstacles; 8 B on goal
         "non_finite=1",
         "count_above_capacity=1",
         "future_stamp=1",
@@ -252,6 +252,7 @@ fn bad_bytes_from_a_zenoh_peer_are_rejected_counted_and_not_published() {
         assert!(stopped.contains(part), "{part} not in {stopped}");
     }
     assert!(stopped.contains(&format!("{ns}/obstacles=1")), "{stopped}");
+    println!("FIGURE bridge final line: {stopped}");
     drop(inbox);
     drop(goals);
     drop(node);
