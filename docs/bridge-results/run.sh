@@ -1,8 +1,20 @@
 #!/bin/bash
 # Regenerates docs/bridge-results/ (about 6 minutes): a split launch, a 180 s soak across the
 # bridge, and the bridged hop for the smallest and the largest message. Run on a quiet machine.
+# With --zenoh-build: only the build cost of zenoh alone (a scratch crate depending on zenoh with
+# the bridge's features, a fresh target dir under /tmp), into zenoh-build.txt.
 set -u
 cd "$(dirname "$0")/../.."
+if [ "${1:-}" = --zenoh-build ]; then
+  dir=$(mktemp -d)
+  mkdir -p "$dir/src"
+  printf '[package]\nname = "zbuild"\nversion = "0.1.0"\nedition = "2021"\n\n[dependencies]\nzenoh = { version = "1.10", default-features = false, features = ["transport_tcp"] }\n\n[profile.release]\ndebug = "line-tables-only"\n' > "$dir/Cargo.toml"
+  echo 'fn main() { let _ = zenoh::Config::default(); }' > "$dir/src/main.rs"
+  cp Cargo.lock "$dir/"
+  { uptime; ( cd "$dir" && time cargo build --release 2>&1 | grep -c Compiling ); uptime; } > docs/bridge-results/zenoh-build.txt 2>&1
+  rm -rf "$dir"
+  exit 0
+fi
 cargo build --release --bins || exit 1
 OUT=docs/bridge-results
 port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
