@@ -33,7 +33,7 @@ mod stats;
 
 use std::cell::Cell;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -59,6 +59,9 @@ pub const NODE_NAME: &str = "bridge";
 const TICK: Duration = Duration::from_millis(100);
 /// How often the counters are logged (INFO) when they changed.
 const SUMMARY_PERIOD: Duration = Duration::from_secs(10);
+/// Messages from Zenoh waiting for the import thread; more are dropped (and counted): the
+/// next message of a topic supersedes a dropped one, and memory stays bounded.
+const IMPORT_QUEUE: usize = 256;
 /// Longest wait between two attempts to reach the `--connect` endpoint.
 pub const RETRY_MAX_MS: u64 = 1000;
 
@@ -314,6 +317,14 @@ struct ImportSide {
     stop: Arc<AtomicBool>,
 }
 
+/// Sends a message from Zenoh to the import thread, counting it in `dropped` when the queue is
+/// full.
+fn enqueue(tx: &mpsc::SyncSender<(usize, Vec<u8>)>, dropped: &AtomicU64, i: usize, bytes: Vec<u8>) {
+    if let Err(mpsc::TrySendError::Full(_)) = tx.try_send((i, bytes)) {
+        dropped.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
 fn import_loop(side: ImportSide, ready: mpsc::Sender<Result<()>>) -> Stats {
     let mut stats = Stats::new(
         side.routes
@@ -385,7 +396,8 @@ pub fn run(args: Args) -> Result<()> {
     let session = open_session(args.listen.as_deref(), args.connect.as_deref())?;
 
     // The import side: its own thread and node, fed by the subscriber callbacks.
-    let (tx, rx) = mpsc::channel::<(usize, Vec<u8>)>();
+    let (tx, rx) = mpsc::sync_channel::<(usize, Vec<u8>)>(IMPORT_QUEUE);
+    let dropped = Arc::new(AtomicU64::new(0));
     let stop = Arc::new(AtomicBool::new(false));
     let side = ImportSide {
         routes: import
@@ -407,11 +419,11 @@ pub fn run(args: Args) -> Result<()> {
         .map_err(|_| anyhow!("the import thread died at start-up"))??;
     let mut subscribers = Vec::with_capacity(import.len());
     for (i, route) in import.iter().enumerate() {
-        let tx = tx.clone();
+        let (tx, dropped) = (tx.clone(), Arc::clone(&dropped));
         let sub = session
             .declare_subscriber(key(route))
             .callback(move |sample| {
-                let _ = tx.send((i, sample.payload().to_bytes().into_owned()));
+                enqueue(&tx, &dropped, i, sample.payload().to_bytes().into_owned());
             })
             .wait()
             .map_err(|e| anyhow!("declare a Zenoh subscriber on {}: {e}", key(route)))?;
@@ -517,9 +529,102 @@ pub fn run(args: Args) -> Result<()> {
         exported = %stats.line(),
         imported = %imported.line(),
         rejected = %imported.rejected_line(),
+        queue_full = dropped.load(Ordering::Relaxed),
         "stopped"
     );
     drop(guards);
     let _ = session.close().wait();
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ipc_types::{Header, MessageErrorKind};
+
+    fn snapshot(stamp_ns: u64) -> ObstacleSnapshot {
+        let mut m = ObstacleSnapshot {
+            header: Header { seq: 3, stamp_ns },
+            count: 1,
+            period_s: 0.2,
+            ..ObstacleSnapshot::default()
+        };
+        m.obstacles[0].r = 0.5;
+        m
+    }
+
+    #[test]
+    fn admit_checks_the_size_then_validates() {
+        let now = 10_000_000_000;
+        let good = Msg::Obstacles(snapshot(now - 1000));
+        let ok = admit(Kind::Obstacles, good.bytes(), false, now).unwrap();
+        assert_eq!(ok.bytes(), good.bytes(), "exact bytes");
+        let short = admit(Kind::Obstacles, &good.bytes()[1..], false, now).unwrap_err();
+        assert_eq!(short.kind(), "wrong_size");
+        // The same bytes on the goal key are the wrong size for a goal.
+        assert_eq!(
+            admit(Kind::Goal, good.bytes(), false, now)
+                .unwrap_err()
+                .kind(),
+            "wrong_size"
+        );
+        let mut nan = snapshot(now);
+        nan.obstacles[0].y = f64::NAN;
+        let e = admit(Kind::Obstacles, Msg::Obstacles(nan).bytes(), false, now).unwrap_err();
+        assert_eq!(e.kind(), MessageErrorKind::NonFinite.name());
+    }
+
+    #[test]
+    fn restamp_replaces_only_the_stamp_before_the_checks() {
+        let now = 10_000_000_000;
+        // A stamp from another host's clock, far in this host's future.
+        let foreign = Msg::Obstacles(snapshot(now * 50));
+        assert_eq!(
+            admit(Kind::Obstacles, foreign.bytes(), false, now)
+                .unwrap_err()
+                .kind(),
+            "future_stamp"
+        );
+        let m = admit(Kind::Obstacles, foreign.bytes(), true, now).unwrap();
+        assert_eq!(m.header().stamp_ns, now);
+        assert_eq!(m.header().seq, 3);
+        assert_eq!(
+            m.bytes()[16..],
+            foreign.bytes()[16..],
+            "the rest is unchanged"
+        );
+    }
+
+    #[test]
+    fn zenoh_error_texts_lose_their_source_locations() {
+        let text =
+            "Can not bind [127.0.0.1:1: in use (os error 98) at /x/y/tcp.rs:61.] at /a/b.rs:338.";
+        assert_eq!(
+            without_locations(text),
+            "Can not bind [127.0.0.1:1: in use (os error 98)]"
+        );
+    }
+
+    #[test]
+    fn a_full_queue_drops_and_counts() {
+        let (tx, rx) = mpsc::sync_channel(1);
+        let dropped = AtomicU64::new(0);
+        enqueue(&tx, &dropped, 0, vec![1]);
+        enqueue(&tx, &dropped, 0, vec![2]);
+        assert_eq!(dropped.load(Ordering::Relaxed), 1);
+        assert_eq!(rx.try_recv().unwrap(), (0, vec![1]));
+    }
+
+    #[test]
+    fn keys_are_the_service_names() {
+        let r = Route {
+            namespace: "r1",
+            kind: Kind::RobotState,
+        };
+        assert_eq!(key(&r), "replan/r1/robot_state");
+        assert_eq!(
+            key(&r),
+            ipc_types::service_name("r1", "robot_state").unwrap()
+        );
+    }
 }
