@@ -258,6 +258,38 @@ mod tests {
     }
 
     #[test]
+    fn split_puts_feed_and_planner_beside_one_bridge_and_the_sim_beside_the_other() {
+        let mut cfg = SystemConfig::new(PathBuf::from("s.toml"), "ns");
+        cfg.prefix = Some("robot_".into());
+        cfg.split = Some(Split {
+            planner_prefix: "planner_".into(),
+            port: 7000,
+            extra: Default::default(),
+        });
+        assert_eq!(cfg.procs(), 5);
+        let args = |i: usize| -> Vec<String> {
+            cfg.command(i)
+                .get_args()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect()
+        };
+        let has = |i: usize, pair: [&str; 2]| args(i).windows(2).any(|w| w == pair);
+        for i in [0, 1, PLANNER_BRIDGE] {
+            assert!(has(i, ["--iox-prefix", "planner_"]), "{:?}", args(i));
+        }
+        for i in [2, ROBOT_BRIDGE] {
+            assert!(has(i, ["--iox-prefix", "robot_"]), "{:?}", args(i));
+        }
+        assert!(has(PLANNER_BRIDGE, ["--listen", "tcp/127.0.0.1:7000"]));
+        assert!(has(PLANNER_BRIDGE, ["--export", PLANNER_EXPORTS]));
+        assert!(has(PLANNER_BRIDGE, ["--import", ROBOT_EXPORTS]));
+        assert!(has(ROBOT_BRIDGE, ["--connect", "tcp/127.0.0.1:7000"]));
+        assert!(has(ROBOT_BRIDGE, ["--export", ROBOT_EXPORTS]));
+        assert!(has(ROBOT_BRIDGE, ["--import", PLANNER_EXPORTS]));
+        assert_eq!(proc_name(ROBOT_BRIDGE), "bridge-robot");
+    }
+
+    #[test]
     fn commands_carry_the_common_flags() {
         let mut cfg = SystemConfig::new(PathBuf::from("s.toml"), "ns");
         cfg.prefix = Some("pfx_".into());
