@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use tools::proc::{Proc, bin, unique_name};
 
-use crate::support::scenario;
+use crate::support::{exclusive, scenario};
 
 /// Planner budget (the default).
 const BUDGET_MS: f64 = 50.0;
@@ -16,6 +16,8 @@ const RSS_GROWTH_KB: i64 = 8 * 1024;
 
 #[test]
 fn short_soak_holds_its_thresholds() {
+    // A system test like every other: one system on the machine at a time.
+    let _machine = exclusive();
     let out = std::env::temp_dir().join(unique_name("e2e_soak"));
     // Build the daemons here if missing, so the soak itself never runs cargo (it would
     // when CARGO is set) and its 30 s are spent soaking.
@@ -30,6 +32,7 @@ fn short_soak_holds_its_thresholds() {
         .args(["--min-planned-pct", "90"])
         .args(["--max-rss-growth-kb", &RSS_GROWTH_KB.to_string()])
         .args(["--max-shm-growth", "0"])
+        .args(["--max-contacts", "0"])
         .arg("--out")
         .arg(&out);
     let mut p = Proc::spawn("soak", cmd, false).expect("spawn soak");
