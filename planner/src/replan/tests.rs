@@ -471,3 +471,32 @@ fn the_handling_points_are_re_decided_when_the_world_changes() {
     assert!(chosen[1] > 3, "{chosen:?}");
     assert!(chosen[2] <= chosen[1], "{chosen:?}");
 }
+
+#[test]
+fn a_directed_obstacle_makes_the_robot_at_its_goal_step_aside_four_seconds_ahead() {
+    // The robot stands at its goal (6, 6); a disc of radius 0.5 comes along y = 6 at
+    // 0.4 m/s. Once directed (four agreeing snapshots), the robot evades when the disc would
+    // reach it within the 4 s look-ahead, long before its region does.
+    let mut sut = replanner();
+    sut.accept_state(&state(1, 6.0, 6.0, ROBOT_REACHED, 0), NOW)
+        .unwrap();
+    let mut evaded_at = None;
+    for seq in 0..30u64 {
+        let x = 9.5 - 0.08 * seq as f64;
+        let mut snap = ObstacleSnapshot::from_slice(header(seq), &[])
+            .unwrap()
+            .with_motion(0.2, 0.5);
+        snap.set_moving(&[MovingDisc::new(Disc::new(x, 6.0, 0.5), -0.4, 0.0)])
+            .unwrap();
+        sut.accept_snapshot(&snap, NOW).unwrap();
+        if let Ok(a) = sut.plan()
+            && matches!(a.intent, Intent::Evade { .. })
+        {
+            evaded_at = Some(x);
+            break;
+        }
+    }
+    let x = evaded_at.expect("the robot evades");
+    // Reach 0.5 + 0.3 m: the centre 2.4 m away is reached in 4 s at 0.4 m/s.
+    assert!(x > 6.0 + 2.3, "evaded only with the disc at x = {x}");
+}
