@@ -101,6 +101,20 @@ mod tests {
     use super::*;
     use clap::Parser;
 
+    #[test]
+    fn the_robots_safety_layer_never_holds_a_path_planned_at_the_default_clearance() {
+        // One margin rule (robot_sim::safety): the layer's reach stays below the clearance.
+        let sim = robot_sim::SimParams::default();
+        let layer = sim
+            .safety
+            .expect("the simulator's safety layer is on by default");
+        assert!(
+            layer.reach(sim.robot_radius) < ROBOT_CLEARANCE,
+            "reach {} >= clearance {ROBOT_CLEARANCE}",
+            layer.reach(sim.robot_radius)
+        );
+    }
+
     #[derive(Debug, Parser)]
     struct Cli {
         #[command(flatten)]

@@ -4,9 +4,11 @@
 //! and speed bound), robot state and goal — every received message validated and
 //! sequence-checked — and on each new snapshot decides what to plan ([`Intent`]):
 //!
-//! - **evade** when the robot stands still (stopped, waiting, at its goal) and an obstacle's
-//!   predicted region reaches it within the evasion horizon: the straight path to the nearby
-//!   point with the best predicted clearance ([`target::evasion`]), status `PATH_EVADE`;
+//! - **evade** when the robot stands still (stopped, waiting, at its goal) or is following
+//!   an evasive path, and an obstacle's predicted region reaches it within the evasion
+//!   horizon (or a directed obstacle would run it over within the look-ahead): the straight
+//!   path to the nearby point with the best predicted clearance ([`target::evasion`]),
+//!   status `PATH_EVADE`;
 //! - **stand off** when the goal lies inside an inflated obstacle or is walled in: a plan to
 //!   the reachable free point nearest the goal, status `PATH_STANDOFF`; the robot waits at its
 //!   end, and the next snapshot that frees the goal plans to the goal again;
@@ -178,6 +180,8 @@ pub struct Replanner {
     outage: bool,
     last_path: Option<PlannedPath>,
     last_standoff: Option<Point2>,
+    /// The point of the evasion under way ([`target::evasion`] keeps it while it is good).
+    last_evasion: Option<Point2>,
     trapped: u64,
     /// The snapshot last counted as trapped (once per snapshot).
     trapped_on: Option<u64>,
@@ -212,6 +216,7 @@ impl Replanner {
             outage: false,
             last_path: None,
             last_standoff: None,
+            last_evasion: None,
             trapped: 0,
             trapped_on: None,
             bad_streak: false,
@@ -302,6 +307,7 @@ impl Replanner {
         }
         self.goal = target;
         self.last_standoff = None;
+        self.last_evasion = None;
         self.planner.reset();
         Ok(true)
     }

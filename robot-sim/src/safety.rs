@@ -4,15 +4,25 @@
 //! position, and slows the robot down — or stops it — before the two would meet.
 //!
 //! The robot's motion ahead is the commanded twist held for [`SafetyParams::look_ahead_s`]
-//! (the exact arc of the drive), the obstacles' positions the snapshot's centres moved by
-//! their velocity estimates for the snapshot's age plus the time ahead. When the robot disc
-//! (grown by `margin`) would come within reach of an obstacle, the layer tries the same
+//! (the exact arc of the drive), each obstacle's predicted position its snapshot centre
+//! (moved by its velocity estimate when [`SafetyParams::use_velocity`]), grown by what the
+//! speed bound allows since the snapshot, up to [`SafetyParams::growth_cap`]. When the robot
+//! disc (grown by `margin`) would come within reach of an obstacle, the layer tries the same
 //! arc at lower speeds ([`SCALES`], down to a stop) and takes the one whose smallest
 //! predicted gap is the largest — the fastest of equals. Slowing down is only done when it
 //! helps: an obstacle that closes in whatever the robot does is left to the planner, which
 //! makes a standing robot evade (stopping in its way would only wait for the contact).
 //! Turning in place is left alone (it moves no part of the disc). Pure: the caller passes
 //! the time.
+//!
+//! **One margin rule with the planner.** The layer's reach — robot radius + `margin` +
+//! `growth_cap`, 0.28 m by default — stays below the planner's clearance (0.3 m, the
+//! daemon's default `--clearance`; checked by a test in `planner-daemon`), so a path the
+//! planner accepted on the snapshot the robot holds never trips the layer, not even where
+//! it passes a still disc at exactly the clearance. The layer acts on what the planner
+//! could not know: an obstacle that moved toward the path since the path's snapshot, a path
+//! about to turn stale. (An unbounded growth — the full bound model over the look-ahead —
+//! held the robot in front of such a disc for as long as the world stood still.)
 
 use ipc_types::{MovingDisc, Pose2};
 
@@ -32,6 +42,9 @@ pub struct SafetyParams {
     pub stop_within_s: f64,
     /// Extra distance kept from an obstacle beyond the robot's radius (m), >= 0; 0.02.
     pub margin: f64,
+    /// The largest growth of an obstacle's region (m), >= 0; 0.06 — the margin rule in the
+    /// module doc keeps `robot radius + margin + growth_cap` below the planner's clearance.
+    pub growth_cap: f64,
     /// Trust the obstacles' velocity estimates (their centres move with them); `false` (the
     /// default): an obstacle may be anywhere its speed bound reaches, around its snapshot
     /// position — the safe reading when obstacles change direction at will.
@@ -44,8 +57,17 @@ impl Default for SafetyParams {
             look_ahead_s: 0.5,
             stop_within_s: 0.2,
             margin: 0.02,
+            growth_cap: 0.06,
             use_velocity: false,
         }
+    }
+}
+
+impl SafetyParams {
+    /// The distance from a robot of `robot_radius` (m) at which an obstacle's snapshot edge
+    /// can trip the layer: the radius, the margin and the largest growth.
+    pub fn reach(&self, robot_radius: f64) -> f64 {
+        robot_radius + self.margin + self.growth_cap
     }
 }
 
@@ -82,6 +104,7 @@ impl SafetyLayer {
                 look_ahead_s,
                 stop_within_s: params.stop_within_s.clamp(0.0, look_ahead_s),
                 margin: params.margin.max(0.0),
+                growth_cap: params.growth_cap.max(0.0),
                 use_velocity: params.use_velocity,
             },
             drive,
@@ -161,7 +184,8 @@ impl SafetyLayer {
                 } else {
                     m.centre_at(t)
                 };
-                worst = worst.min(at.position().dist(c) - m.disc.r - reach - bound * t);
+                let growth = (bound * t).min(self.params.growth_cap);
+                worst = worst.min(at.position().dist(c) - m.disc.r - reach - growth);
             }
         }
         worst
@@ -204,6 +228,21 @@ mod tests {
         let touching = [MovingDisc::still(Disc::new(0.75, 0.0, 0.5))];
         let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &touching, 0.0, 0.0);
         assert!(l.stopped && l.twist.v == 0.0, "{l:?}");
+    }
+
+    #[test]
+    fn a_path_past_a_still_disc_at_the_planners_clearance_is_not_held() {
+        // The disc's edge 0.3 m beside the line ahead (the planner's clearance), a snapshot
+        // 0.2 s old bounding speeds at 0.5 m/s: the full bound model (r + 0.5 · 0.7 s) would
+        // stop the robot here for as long as the disc stands still; the capped growth keeps
+        // the reach at 0.28 m.
+        let beside = [MovingDisc::still(Disc::new(1.0, 0.8, 0.5))];
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &beside, 0.2, 0.5);
+        assert_eq!(l.twist, AHEAD, "{l:?}");
+        // 5 cm nearer, within the reach once the robot is abreast of it: held.
+        let nearer = [MovingDisc::still(Disc::new(0.4, 0.75, 0.5))];
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &nearer, 0.2, 0.5);
+        assert!(l.slowed, "{l:?}");
     }
 
     #[test]

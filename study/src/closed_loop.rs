@@ -14,8 +14,12 @@
 //!
 //! Messages carry the simulated time as their stamps, so the receivers' stale and future
 //! checks work on the simulated clock.
+//!
+//! The obstacles come from any [`Field`]: the feed's random walk in the study, a scripted
+//! walker in the tests of situations the random walk rarely makes (an obstacle that keeps
+//! its heading at the robot, `study/tests/directed.rs`).
 
-use ipc_types::{Header, ObstacleSnapshot, PlannedPath, ROBOT_COLLIDING, RobotState};
+use ipc_types::{Header, MovingDisc, ObstacleSnapshot, PlannedPath, ROBOT_COLLIDING, RobotState};
 use obstacle_feed::ObstacleField;
 use planner::Replanner;
 use planner::plan::Plan;
@@ -27,6 +31,29 @@ pub const START_NS: u64 = 1_000_000_000;
 /// Time from a snapshot to an early path's publication (ns), fixed so the study does not
 /// depend on the machine: an early plan takes well under it (the soak measures the daemon's).
 const EARLY_LATENCY_NS: u64 = 5_000_000;
+
+/// Where the obstacles of a closed loop come from: the ground truth, moved one period at a
+/// time.
+pub trait Field {
+    /// Advances one period.
+    fn step(&mut self);
+    /// The snapshot of the obstacles now, under `header`, as the feed would publish it.
+    fn snapshot(&self, header: Header) -> ObstacleSnapshot;
+    /// The obstacles now (the ground truth contacts are explained on).
+    fn moving(&self) -> &[MovingDisc];
+}
+
+impl Field for ObstacleField {
+    fn step(&mut self) {
+        ObstacleField::step(self);
+    }
+    fn snapshot(&self, header: Header) -> ObstacleSnapshot {
+        ObstacleField::snapshot(self, header)
+    }
+    fn moving(&self) -> &[MovingDisc] {
+        ObstacleField::moving(self)
+    }
+}
 
 /// The timing of a closed loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,8 +77,8 @@ pub struct CycleRecord {
 
 /// The field, the replanner and the simulator on one simulated clock.
 #[derive(Debug)]
-pub struct ClosedLoop {
-    field: ObstacleField,
+pub struct ClosedLoop<F = ObstacleField> {
+    field: F,
     replanner: Replanner,
     sim: Sim,
     timing: LoopTiming,
@@ -63,9 +90,9 @@ pub struct ClosedLoop {
     contacts: Vec<Contact>,
 }
 
-impl ClosedLoop {
+impl<F: Field> ClosedLoop<F> {
     /// The loop at time [`START_NS`]; the first snapshot goes out on the first step.
-    pub fn new(field: ObstacleField, replanner: Replanner, sim: Sim, timing: LoopTiming) -> Self {
+    pub fn new(field: F, replanner: Replanner, sim: Sim, timing: LoopTiming) -> Self {
         Self {
             field,
             replanner,
@@ -168,7 +195,7 @@ impl ClosedLoop {
     }
 
     /// The obstacle field (ground truth).
-    pub fn field(&self) -> &ObstacleField {
+    pub fn field(&self) -> &F {
         &self.field
     }
 

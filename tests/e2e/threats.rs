@@ -8,7 +8,7 @@
 //!   finishes when the obstacle leaves;
 //! - an obstacle appearing across the path of a moving robot: the planner answers that
 //!   snapshot with an early path (phase EARLY) that does not cut the obstacle, then a final
-//!   one, and the robot is not hit. (How fast the early path comes is measured by the soak, not asserted here.)
+//!   one, and the robot reaches its goal without being hit. (How fast the early path comes is measured by the soak, not asserted here.)
 
 use std::cell::Cell;
 use std::ops::ControlFlow;
@@ -171,14 +171,13 @@ fn polyline_gap(p: &PlannedPath, d: &Disc) -> f64 {
 }
 
 /// The speed of the obstacle driven at the robot (m/s).
-const SPEED: f64 = 0.25;
+const SPEED: f64 = 0.4;
 
 #[test]
 fn an_obstacle_driven_at_the_robot_standing_at_its_goal_is_evaded_without_contact() {
     // The robot reaches (2, 0); then a disc of radius 0.5 comes along the x axis at
-    // 0.25 m/s (half the robot's top speed), through the goal and on, and the robot must step
-    // aside and come back. (At 0.4 m/s the robot is sometimes caught: it steps aside, plans
-    // back to its goal on the track and steps aside again; see the README.)
+    // 0.4 m/s, through the goal and on, and the robot must step aside, wait beside the track
+    // and come back. (Every direction and speeds up to 0.8 m/s: study/tests/directed.rs.)
     let goal = Point2::new(2.0, 0.0);
     let launched: Cell<Option<f64>> = Cell::new(None);
     let mut evade_seen = false;
@@ -305,10 +304,9 @@ fn a_snapshot_that_cuts_the_path_of_a_moving_robot_gets_an_early_safe_path() {
             }
         },
         |_, rec| {
-            // Done once the early path and a final one on its snapshot are in (plus 2 s of
-            // driving on). Reaching the goal is not asserted here: with the tighter paths of
-            // the collision-free fallback the safety layer can hold the robot in front of the
-            // disc (a known gap, see the README).
+            // Done once the early path and a final one on its snapshot are in and the robot
+            // has reached its goal past the disc (the safety layer's reach stays below the
+            // planner's clearance, so a path passing the disc at the clearance is not held).
             let Some(before) = appeared_after.get() else {
                 return ControlFlow::Continue(());
             };
@@ -321,18 +319,15 @@ fn a_snapshot_that_cuts_the_path_of_a_moving_robot_gets_an_early_safe_path() {
                     p.msg.phase == PATH_PHASE_FINAL
                         && p.msg.obstacles_seq == e.msg.obstacles_seq
                         && p.msg.header.seq > e.msg.header.seq
-                        && rec.last_state.is_some_and(|s| {
-                            s.header.stamp_ns > p.msg.header.stamp_ns + 2_000_000_000
-                        })
                 })
             });
-            if answered {
-                return ControlFlow::Break("answered".into());
+            if answered && reached(rec) {
+                return ControlFlow::Break("answered, reached".into());
             }
             ControlFlow::Continue(())
         },
     );
-    assert_eq!(run.reason, "answered", "{:#?}", run.outputs);
+    assert_eq!(run.reason, "answered, reached", "{:#?}", run.outputs);
     common(&run);
     let rec = &run.record;
     let before = appeared_after.get().expect("the disc appeared");

@@ -4,8 +4,8 @@
 use std::collections::VecDeque;
 
 use ipc_types::{
-    Disc, Point2, ROBOT_REACHED, ROBOT_SAFETY_STOP, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE,
-    ROBOT_STOPPED_UNSAFE, ROBOT_WAITING, RobotState,
+    Disc, Point2, ROBOT_EVADING, ROBOT_REACHED, ROBOT_SAFETY_STOP, ROBOT_STOPPED_NO_PATH,
+    ROBOT_STOPPED_STALE, ROBOT_STOPPED_UNSAFE, ROBOT_WAITING, RobotState,
 };
 
 use super::target::{Evasion, Scene, evasion};
@@ -43,11 +43,19 @@ impl Replanner {
         if self.outage {
             return Err(Skip::Outage);
         }
-        if self.state.as_ref().is_some_and(standing)
+        // An evasion goes on while the robot follows it and the threat lasts: planned back to
+        // its goal at the first snapshot on which it moves, a robot beside its goal would
+        // step aside and back in turn and never get out of a directed obstacle's way.
+        if self
+            .state
+            .as_ref()
+            .is_some_and(|s| standing(s) || self.evading(s))
             && let Some(to) = self.evasion_target()
         {
+            self.last_evasion = Some(to);
             return Ok(Intent::Evade { to });
         }
+        self.last_evasion = None;
         if self.reached() {
             return Err(Skip::Reached);
         }
@@ -63,7 +71,7 @@ impl Replanner {
         let walled = if inside(start) {
             // The exact solver needs a free start: ask the grid instead.
             let bounds = self.planner.config().bounds;
-            reachable_by_nearness(start, goal, &discs, clearance, bounds)
+            reachable_by_nearness(start, goal, &discs, [clearance, clearance], bounds)
                 .first()
                 .is_none_or(|q| q.dist(goal) > 2.0 * STANDOFF_GRID)
         } else {
@@ -73,6 +81,12 @@ impl Replanner {
             ipc_types::PATH_REASON_GOAL_COVERED
         } else if walled {
             ipc_types::PATH_REASON_GOAL_WALLED_IN
+        } else if let Some(here) = self.hold_beside_track(start, goal) {
+            self.last_standoff = Some(here);
+            return Ok(Intent::Standoff {
+                to: here,
+                reason: ipc_types::PATH_REASON_GOAL_COVERED,
+            });
         } else {
             self.last_standoff = None;
             return Ok(Intent::Goal);
@@ -81,6 +95,12 @@ impl Replanner {
             Some(to) => {
                 self.last_standoff = Some(to);
                 Ok(Intent::Standoff { to, reason })
+            }
+            // No standoff point: waiting where the robot is beats driving at a covered goal,
+            // while the spot is safe.
+            None if self.safe_where(start, &discs) => {
+                self.last_standoff = Some(start);
+                Ok(Intent::Standoff { to: start, reason })
             }
             None => Ok(Intent::Goal),
         }
@@ -108,7 +128,15 @@ impl Replanner {
             directed: &directed,
             lookahead: self.cfg.lookahead_s,
         };
-        match evasion(&scene, pose, self.goal.point, self.cfg.agility, horizon) {
+        let keep = self.last_evasion;
+        match evasion(
+            &scene,
+            pose,
+            self.goal.point,
+            self.cfg.agility,
+            horizon,
+            keep,
+        ) {
             Some(Evasion { to, .. }) => Some(to),
             None => {
                 let gap = pred.worst_gap(&snap.obstacles, pose.position(), clearance, 0.0, horizon);
@@ -120,6 +148,39 @@ impl Replanner {
                 None
             }
         }
+    }
+
+    /// Where the robot stands, when the goal lies on a directed obstacle's track within the
+    /// look-ahead and the robot beside it is clear of the track and of every predicted region
+    /// over the evasion horizon: it waits there until the obstacle has gone by. (The ghosts
+    /// near the robot are left out of what is planned around — the planner needs a free
+    /// start — so a robot that has just stepped aside would otherwise be planned straight
+    /// back onto the track in front of the obstacle.)
+    fn hold_beside_track(&self, start: Point2, goal: Point2) -> Option<Point2> {
+        let clearance = self.planner.config().path.clearance;
+        let track = self.ghosts(&[]);
+        if !track.iter().any(|g| g.inflated(clearance).contains(goal)) {
+            return None;
+        }
+        self.safe_where(start, &track).then_some(start)
+    }
+
+    /// True when `p` is outside every disc of `discs` grown by the clearance and no
+    /// obstacle's predicted region reaches it within the evasion horizon: a robot can wait
+    /// there.
+    fn safe_where(&self, p: Point2, discs: &[Disc]) -> bool {
+        let (Some(snap), Some(pred)) = (self.snapshot.as_ref(), self.prediction()) else {
+            return false;
+        };
+        let clearance = self.planner.config().path.clearance;
+        let horizon = self.cfg.evade_horizon_s;
+        discs.iter().all(|d| !d.inflated(clearance).contains(p))
+            && pred.worst_gap(&snap.obstacles, p, clearance, 0.0, horizon) >= 0.0
+    }
+
+    /// True when the robot reports following an evasive path for the current goal.
+    fn evading(&self, s: &RobotState) -> bool {
+        s.has(ROBOT_EVADING) && s.goal_seq == self.goal.seq
     }
 
     /// True when the robot reports the current goal reached.
@@ -153,9 +214,10 @@ impl Replanner {
         let reach = self.prediction().map_or(0.0, |p| {
             (p.speed_bound * self.cfg.evade_horizon_s).min(p.cap)
         });
-        let free = self.planner.config().path.clearance + reach + self.cfg.standoff_margin;
+        let clearance = self.planner.config().path.clearance;
+        let free = clearance + reach + self.cfg.standoff_margin;
         let bounds = self.planner.config().bounds;
-        let mut candidates = reachable_by_nearness(start, goal, discs, free, bounds);
+        let mut candidates = reachable_by_nearness(start, goal, discs, [clearance, free], bounds);
         // Of the points nearly as near the goal as the nearest, the one nearest the robot.
         if let Some(best) = candidates.first().map(|b| b.dist(goal)) {
             let near = candidates.partition_point(|q| q.dist(goal) <= best + STANDOFF_HYSTERESIS);
@@ -175,36 +237,44 @@ impl Replanner {
 }
 
 /// Grid points (step [`STANDOFF_GRID`]) within `bounds`, more than `free` from every disc,
-/// connected to `start` through such points, nearest `goal` first.
+/// connected to `start` through points more than `pass` from every disc (`[pass, free]`, m:
+/// a standoff point keeps more room than the robot needs on its way there), nearest `goal`
+/// first.
 pub fn reachable_by_nearness(
     start: Point2,
     goal: Point2,
     discs: &[Disc],
-    free: f64,
+    [pass, free]: [f64; 2],
     bounds: [f64; 2],
 ) -> Vec<Point2> {
     let [lb, ub] = bounds;
     let n = (((ub - lb) / STANDOFF_GRID).floor() as usize + 1).min(4096);
     let at = |i: usize| lb + i as f64 * STANDOFF_GRID;
     // Squared distances: this runs over every cell of the field (no hypot in the loop).
-    let is_free = |i: usize, j: usize| {
+    let farther = |i: usize, j: usize, by: f64| {
         let (x, y) = (at(i), at(j));
         discs.iter().all(|d| {
-            let (dx, dy, r) = (x - d.x, y - d.y, d.r + free);
+            let (dx, dy, r) = (x - d.x, y - d.y, d.r + by);
             dx * dx + dy * dy > r * r
         })
     };
+    let is_free = |i: usize, j: usize| farther(i, j, free);
+    let passable = |i: usize, j: usize| farther(i, j, pass.min(free));
     let cell = |v: f64| (((v - lb) / STANDOFF_GRID).round().max(0.0) as usize).min(n - 1);
-    // Each cell is tested once: `seen` cells are queued (free, or the start's own cell).
+    // Each cell is tested once: `seen` cells are queued (passable, or the start's own cell);
+    // a queued cell is kept when it is free as well.
     let mut seen = vec![false; n * n];
     let mut queue = VecDeque::new();
     let first = (cell(start.x), cell(start.y));
     seen[first.1 * n + first.0] = true;
-    queue.push_back((first.0, first.1, is_free(first.0, first.1)));
+    queue.push_back((first.0, first.1));
     let mut out: Vec<(f64, Point2)> = Vec::new();
     let d2 = |p: Point2| (p.x - goal.x) * (p.x - goal.x) + (p.y - goal.y) * (p.y - goal.y);
-    while let Some((i, j, free_here)) = queue.pop_front() {
-        if free_here {
+    let same = pass >= free;
+    while let Some((i, j)) = queue.pop_front() {
+        // A passable cell is free when both distances are one (the start's cell is tested).
+        let queued_free = same && (i, j) != first;
+        if queued_free || is_free(i, j) {
             let p = Point2::new(at(i), at(j));
             out.push((d2(p), p));
         }
@@ -216,8 +286,8 @@ pub fn reachable_by_nearness(
             let (a, b) = (a as usize, b as usize);
             if !seen[b * n + a] {
                 seen[b * n + a] = true;
-                if is_free(a, b) {
-                    queue.push_back((a, b, true));
+                if passable(a, b) {
+                    queue.push_back((a, b));
                 }
             }
         }
@@ -238,11 +308,25 @@ mod tests {
             Point2::new(0.0, 0.0),
             Point2::new(5.0, 5.0),
             &discs,
-            0.5,
+            [0.5, 0.5],
             [-10.0, 10.0],
         );
         let d = c[0].dist(Point2::new(5.0, 5.0));
         assert!((1.5..1.5 + 0.15).contains(&d), "{d}");
+    }
+
+    #[test]
+    fn a_start_with_less_room_than_a_standoff_still_reaches_the_free_points() {
+        // The start 0.4 m from the disc's edge: passable (0.3), not free (0.7); its
+        // neighbours are no freer, yet the search goes on through them.
+        let discs = [Disc::new(0.0, 0.0, 1.0)];
+        let start = Point2::new(1.4, 0.0);
+        let goal = Point2::new(-1.5, 0.0);
+        let c = reachable_by_nearness(start, goal, &discs, [0.3, 0.7], [-10.0, 10.0]);
+        assert!(!c.is_empty());
+        assert!(c.iter().all(|p| p.dist(discs[0].centre()) > 1.7));
+        // The old rule (one distance for both) finds nothing from there.
+        assert!(reachable_by_nearness(start, goal, &discs, [0.7, 0.7], [-10.0, 10.0]).is_empty());
     }
 
     #[test]
@@ -255,7 +339,13 @@ mod tests {
             })
             .collect();
         let goal = Point2::new(5.0, 5.0);
-        let c = reachable_by_nearness(Point2::new(-5.0, -5.0), goal, &ring, 0.3, [-10.0, 10.0]);
+        let c = reachable_by_nearness(
+            Point2::new(-5.0, -5.0),
+            goal,
+            &ring,
+            [0.3, 0.3],
+            [-10.0, 10.0],
+        );
         // Outside the ring (in a notch between two discs at worst), and free.
         let d = c[0].dist(goal);
         assert!(d > 2.5 && d < 2.5 + 0.8 + 0.3 + 0.3, "{d}");

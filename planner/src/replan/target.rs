@@ -21,6 +21,8 @@ const STANDOFF_STEP: f64 = 0.15;
 const STANDOFF_REACH: f64 = 6.0;
 /// Distances of the evasion candidates from the robot (m).
 const EVASION_DISTANCES: [f64; 5] = [0.25, 0.5, 0.75, 1.0, 1.5];
+/// The farthest evasion candidate (m).
+const EVASION_REACH: f64 = EVASION_DISTANCES[EVASION_DISTANCES.len() - 1];
 /// Directions of the evasion candidates.
 const EVASION_DIRECTIONS: usize = 24;
 /// An evasion must improve the predicted clearance by at least this much (m) ...
@@ -140,13 +142,15 @@ pub struct Agility {
 /// look-ahead. Among the candidates that are safe over the whole hold, the one that stays
 /// clear longest of the directed obstacles moving on with their velocity estimates wins (up
 /// to [`EVASION_LASTING_S`]: beside an obstacle's track, not ahead on it), then the one
-/// nearest `goal`.
+/// nearest `goal`. `keep`, the point of the evasion under way, is kept while it is safe
+/// over the hold and lasts within [`LASTING_GAIN`] of the best.
 pub fn evasion(
     scene: &Scene<'_>,
     pose: Pose2,
     goal: Point2,
     agility: Agility,
     hold: f64,
+    keep: Option<Point2>,
 ) -> Option<Evasion> {
     let Scene {
         pred,
@@ -187,6 +191,26 @@ pub fn evasion(
     };
     // The safest candidate, unless several are safe over the whole hold: then the one
     // nearest the goal among them (an evasion should cost the trip as little as it can).
+    // The candidate `q`, `d` away from the robot in direction `a`.
+    let judge = |q: Point2, d: f64, a: f64| {
+        // The robot turns in place first (exposed where it stands) by what its heading, or
+        // its rear, is off beyond the follower's 60 degrees, then drives there (forwards
+        // or backwards: robot-sim backs along an evasive path behind it).
+        let off = wrap_angle(a - pose.theta).abs();
+        let turn = (off.min(PI - off) - FRAC_PI_3).max(0.0) / agility.w;
+        let arrive = turn + d / agility.v;
+        let mid = Point2::new(0.5 * (p.x + q.x), 0.5 * (p.y + q.y));
+        let gap = pred
+            .worst_gap(obstacles, q, clearance, arrive, hold)
+            .min(pred.worst_gap(obstacles, p, clearance, 0.0, turn))
+            .min(pred.worst_gap(obstacles, mid, clearance, turn, 0.5 * d / agility.v));
+        Evasion {
+            to: q,
+            gap,
+            stay_gap,
+            lasting: lasting_at(q, arrive),
+        }
+    };
     let mut best: Option<Evasion> = None;
     let mut best_safe: Option<Evasion> = None;
     for d in EVASION_DISTANCES {
@@ -196,24 +220,8 @@ pub fn evasion(
             if !open(q) {
                 continue;
             }
-            // The robot turns in place first (exposed where it stands) by what its heading, or
-            // its rear, is off beyond the follower's 60 degrees, then drives there (forwards
-            // or backwards: robot-sim backs along an evasive path behind it).
-            let off = wrap_angle(a - pose.theta).abs();
-            let turn = (off.min(PI - off) - FRAC_PI_3).max(0.0) / agility.w;
-            let arrive = turn + d / agility.v;
-            let mid = Point2::new(0.5 * (p.x + q.x), 0.5 * (p.y + q.y));
-            let gap = pred
-                .worst_gap(obstacles, q, clearance, arrive, hold)
-                .min(pred.worst_gap(obstacles, p, clearance, 0.0, turn))
-                .min(pred.worst_gap(obstacles, mid, clearance, turn, 0.5 * d / agility.v));
-            let lasting = lasting_at(q, arrive);
-            let e = Evasion {
-                to: q,
-                gap,
-                stay_gap,
-                lasting,
-            };
+            let e = judge(q, d, a);
+            let (gap, lasting) = (e.gap, e.lasting);
             // Safe over the hold: the longest lasting wins, then the nearest the goal.
             let beats = |b: &Evasion| {
                 lasting > b.lasting + 1e-9
@@ -227,7 +235,19 @@ pub fn evasion(
             }
         }
     }
-    best_safe.or(best).filter(|b| {
+    // The point of the evasion under way, while it is still safe over the hold and lasts
+    // nearly as long as the best: a robot re-deciding from every pose on its way would
+    // swing between two equally good sides of a track and stay on it.
+    let kept = keep
+        .filter(|&q| (1e-3..=EVASION_REACH).contains(&q.dist(p)) && open(q))
+        .map(|q| judge(q, q.dist(p), (q.y - p.y).atan2(q.x - p.x)))
+        .filter(|e| {
+            e.gap >= 0.0
+                && best_safe
+                    .as_ref()
+                    .is_none_or(|b| e.lasting >= b.lasting - LASTING_GAIN)
+        });
+    kept.or(best_safe).or(best).filter(|b| {
         b.gap > stay_gap + EVASION_GAIN
             || (run_over && b.gap >= 0.0 && b.lasting > stay_lasting + LASTING_GAIN)
     })
@@ -294,13 +314,13 @@ mod tests {
         // The obstacle's edge is 0.4 m from the robot: within 0.3 + 0.5 of growth.
         let obstacles = [MovingDisc::still(Disc::new(1.4, 0.0, 1.0))];
         let pose = Pose2::new(0.0, 0.0, 0.0);
-        let e = evasion(&scene(&bound(), &obstacles), pose, GOAL, AGILE, 1.0).unwrap();
+        let e = evasion(&scene(&bound(), &obstacles), pose, GOAL, AGILE, 1.0, None).unwrap();
         assert!(e.stay_gap < 0.0 && e.gap > e.stay_gap);
         assert!(e.to.x < 0.0, "away from the obstacle: {:?}", e.to);
         // Far from every obstacle: no evasion.
         let far = [MovingDisc::still(Disc::new(8.0, 0.0, 1.0))];
         assert_eq!(
-            evasion(&scene(&bound(), &far), pose, GOAL, AGILE, 1.0),
+            evasion(&scene(&bound(), &far), pose, GOAL, AGILE, 1.0, None),
             None
         );
     }
@@ -317,7 +337,7 @@ mod tests {
             directed: &[true],
             ..scene(&pred, &obstacles)
         };
-        let e = evasion(&directed, pose, goal, AGILE, 0.6).unwrap();
+        let e = evasion(&directed, pose, goal, AGILE, 0.6, None).unwrap();
         assert!(
             e.to.y.abs() >= 0.5 + 0.3,
             "off the swept corridor: {:?}",
@@ -335,7 +355,7 @@ mod tests {
         let pred = bound();
         let random = scene(&pred, &obstacles);
         assert_eq!(
-            evasion(&random, pose, GOAL, AGILE, 0.6),
+            evasion(&random, pose, GOAL, AGILE, 0.6, None),
             None,
             "not directed"
         );
@@ -343,7 +363,7 @@ mod tests {
             directed: &[true],
             ..random
         };
-        let e = evasion(&directed, pose, GOAL, AGILE, 0.6).unwrap();
+        let e = evasion(&directed, pose, GOAL, AGILE, 0.6, None).unwrap();
         assert!(e.to.y.abs() >= 0.8, "beside the track: {:?}", e.to);
         assert!(e.gap >= 0.0);
     }
@@ -371,7 +391,7 @@ mod tests {
     fn a_robot_inside_the_margin_leaves_by_heading_away() {
         let obstacles = [MovingDisc::still(Disc::new(1.2, 0.0, 1.0))];
         let pose = Pose2::new(0.0, 0.0, 0.0);
-        let e = evasion(&scene(&bound(), &obstacles), pose, GOAL, AGILE, 1.0).unwrap();
+        let e = evasion(&scene(&bound(), &obstacles), pose, GOAL, AGILE, 1.0, None).unwrap();
         assert!(e.to.x < 0.0, "{:?}", e.to);
     }
 
