@@ -1,28 +1,16 @@
-//! African Vultures Optimization Algorithm (AVOA).
-//!
-//! B. Abdollahzadeh, F. S. Gharehchopogh, S. Mirjalili, "African vultures optimization
-//! algorithm: A new nature-inspired metaheuristic algorithm for global optimization
-//! problems", Computers & Industrial Engineering 158 (2021) 107408,
-//! doi:10.1016/j.cie.2021.107408.
-//!
-//! A port of the authors' MATLAB code (`AVOA.m`, `exploration.m`, `exploitation.m`, after
-//! the Aug 2021 `|2 rand R - X|` fixes; notes §2); "eq n" are the seed paper's numbers.
-//! Each iteration: evaluate, update the MEMORIES BV1/BV2 (strict comparisons, BV2 only takes
-//! a point strictly worse than BV1, the old BV1 is never demoted, so BV2 may stay at the zero
-//! vector with cost inf); draw `h` and `2 rand + 1` once for the iteration; per vulture
-//! `F = P1 (2 rand - 1)` and `R` = BV1 with the FIXED probability `alpha` (not eq 18's
-//! fitness roulette); `|F| >= 1` explores, else exploits (|F| >= 0.5: siege fight with
-//! probability `p3`, else rotating flight; |F| < 0.5: accumulation with probability `p2`,
-//! else aggressive competition). Vultures move in place; the population is saturated to the
-//! box at the end of the iteration. Deviation, documented: MATLAB lets the accumulation rule
-//! divide by zero and keeps the NaN it may produce; here a non-finite coordinate falls back
-//! to the vulture's previous value (NaN) or to the bound (+-inf).
+//! African Vultures Optimization Algorithm (AVOA): B. Abdollahzadeh, F. S. Gharehchopogh,
+//! S. Mirjalili, Computers & Industrial Engineering 158 (2021) 107408,
+//! doi:10.1016/j.cie.2021.107408. A port of the authors' MATLAB code; what it keeps and
+//! where it departs: `docs/porting-notes.md#avoa--avoars`. "eq n" are the seed paper's.
 
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
 use super::algorithm::{check, probability};
 use super::{Objective, Optimizer, ParamError, Rng, Swarm, levy::Levy};
+
+mod best;
+pub(crate) use best::BestVultures;
 
 /// AVOA's tunables; defaults from the paper and code.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -75,49 +63,6 @@ pub(crate) fn check_roulette(alpha: f64, betha: f64, gamma: f64) -> Result<(), P
         "finite and > 0",
     )?;
     Ok(())
-}
-
-/// The two best vultures, memories kept across iterations (phase "determining the best
-/// vulture in any group").
-#[derive(Debug, Clone, Default)]
-pub(crate) struct BestVultures {
-    pub(crate) bv1: Vec<f64>,
-    pub(crate) f1: f64,
-    pub(crate) bv2: Vec<f64>,
-    pub(crate) f2: f64,
-}
-
-impl BestVultures {
-    /// Zero vectors with cost inf, as MATLAB initialises them.
-    pub(crate) fn reset(&mut self, d: usize) {
-        *self = Self {
-            bv1: vec![0.0; d],
-            f1: f64::INFINITY,
-            bv2: vec![0.0; d],
-            f2: f64::INFINITY,
-        };
-    }
-
-    /// MATLAB's two separate `if`s, the second one against the possibly updated BV1.
-    pub(crate) fn offer(&mut self, x: &[f64], fx: f64) {
-        if fx < self.f1 {
-            self.f1 = fx;
-            self.bv1.copy_from_slice(x);
-        }
-        if fx > self.f1 && fx < self.f2 {
-            self.f2 = fx;
-            self.bv2.copy_from_slice(x);
-        }
-    }
-
-    /// `R` (eq 17): BV1 if `rand <= alpha` (cumulative roulette over `[alpha, betha]`).
-    pub(crate) fn select(&self, alpha: f64, rng: &mut Rng) -> &[f64] {
-        if rng.random::<f64>() <= alpha {
-            &self.bv1
-        } else {
-            &self.bv2
-        }
-    }
 }
 
 /// Rate of starvation, its once-per-iteration part (eqs 19-20 as coded): the code's `P1 =
@@ -291,69 +236,4 @@ impl Optimizer for Avoa {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::optim::testfns::Sphere;
-    use rand::SeedableRng;
-
-    #[test]
-    fn roulette_follows_bv1_with_probability_alpha() {
-        let mut bv = BestVultures::default();
-        bv.reset(1);
-        bv.bv1[0] = 1.0;
-        let mut rng = Rng::seed_from_u64(4);
-        let hits = (0..20_000)
-            .filter(|_| bv.select(0.8, &mut rng)[0] == 1.0)
-            .count();
-        assert!((hits as f64 / 20_000.0 - 0.8).abs() < 0.01, "{hits}"); // sd 0.003
-    }
-
-    #[test]
-    fn bv2_is_a_memory_without_demotion() {
-        let mut bv = BestVultures::default();
-        bv.reset(1);
-        for c in [5.0, 4.0, 3.0] {
-            bv.offer(&[c], c); // strictly improving sweep: BV2 never set
-        }
-        assert_eq!(
-            (bv.f1, bv.bv1[0], bv.f2, bv.bv2[0]),
-            (3.0, 3.0, f64::INFINITY, 0.0)
-        );
-        bv.offer(&[4.5], 4.5);
-        bv.offer(&[3.3], 3.0); // ties BV1: neither
-        bv.offer(&[2.0], 2.0); // new BV1, the old one is not pushed down
-        assert_eq!((bv.f1, bv.f2, bv.bv2[0]), (2.0, 4.5, 4.5));
-    }
-
-    fn exploring_share(tau: f64) -> f64 {
-        let mut rng = Rng::seed_from_u64(9);
-        let n = (0..20_000)
-            .filter(|_| satiation(starvation(tau, 2.5, &mut rng), &mut rng).abs() >= 1.0);
-        n.count() as f64 / 20_000.0
-    }
-
-    #[test]
-    fn satiation_explores_early_and_never_late() {
-        // tau = 0: a = 0, P1 = 2r + 1, P(|F| >= 1) = E[1 - 1/(2r+1)] = 1 - ln(3)/2.
-        assert!((exploring_share(0.0) - (1.0 - 3f64.ln() / 2.0)).abs() < 0.012);
-        // tau >= 0.9: |P1| <= 3 (1 - tau) + 2 |sin^2.5 + cos - 1| <= 0.56 < 1.
-        assert_eq!(exploring_share(0.9), 0.0);
-        assert_eq!(exploring_share(0.99), 0.0);
-    }
-
-    #[test]
-    fn accumulation_division_by_zero_is_guarded() {
-        let f = Sphere::new(2);
-        let mut s = Swarm::new(&f, 1);
-        let mut bv = BestVultures::default();
-        bv.reset(2);
-        bv.bv1.copy_from_slice(&[4.0, 0.0]);
-        bv.bv2.copy_from_slice(&[4.0, 0.0]);
-        s.row_mut(0).copy_from_slice(&[2.0, 0.0]); // 4 - 2^2 = 0 -> -inf; 0/0 -> NaN
-        s.scratch.prev.copy_from_slice(&[7.0, 7.0]);
-        accumulation(&mut s, 0, &bv, 0.3);
-        assert!(s.row(0)[0] == f64::NEG_INFINITY && s.row(0)[1].is_nan());
-        guard_non_finite(&mut s, 0);
-        assert_eq!(s.row(0), [-100.0, 7.0]);
-    }
-}
+mod tests;

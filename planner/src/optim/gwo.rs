@@ -1,16 +1,6 @@
-//! Grey Wolf Optimizer (GWO).
-//!
-//! S. Mirjalili, S. M. Mirjalili, A. Lewis, "Grey Wolf Optimizer", Advances in Engineering
-//! Software 69 (2014) 46-61, doi:10.1016/j.advengsoft.2013.12.007.
-//!
-//! A port of the author's MATLAB `GWO.m` (notes §4). Each iteration: evaluate every wolf and
-//! update the leaders alpha, beta, delta, which are MEMORIES with the code's strict rules
-//! (beta only takes a wolf strictly worse than alpha, delta one strictly worse than both; an
-//! old alpha is never demoted; they start as zero vectors with cost inf). Then
-//! `a = 2 - 2 tau` and, for every wolf and every dimension, fresh `r1, r2` per leader
-//! (six draws per coordinate): `A = 2 a r1 - a`, `C = 2 r2`, `D = |C X_leader - X|`,
-//! `X_k = X_leader - A D`, `X <- (X_1 + X_2 + X_3) / 3`, in place. Saturation at the end of the
-//! step (MATLAB: just before the next evaluation; the same thing).
+//! Grey Wolf Optimizer (GWO): S. Mirjalili, S. M. Mirjalili, A. Lewis, Advances in
+//! Engineering Software 69 (2014) 46-61, doi:10.1016/j.advengsoft.2013.12.007. A port of the
+//! author's MATLAB `GWO.m`; porting notes: `docs/porting-notes.md#gwo--gwors`.
 
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};

@@ -1,19 +1,7 @@
-//! Harris Hawks Optimization (HHO).
-//!
-//! A. A. Heidari, S. Mirjalili, H. Faris, I. Aljarah, M. Mafarja, H. Chen, "Harris hawks
-//! optimization: Algorithm and applications", Future Generation Computer Systems 97 (2019)
-//! 849-872, doi:10.1016/j.future.2019.02.028.
-//!
-//! A port of the authors' MATLAB `HHO.m` (notes §1); "eq n" are the seed paper's numbers.
-//! Each iteration: evaluate every hawk, the rabbit is the best seen (strict `<`, updated only
-//! there); then every hawk moves IN PLACE, so `X_rand` and `X_m` read the matrix being
-//! overwritten. The branch is on `|E|` (the seed's Alg 1 drops the bars). Random numbers are
-//! one scalar per hawk per use, except the dive's `S` and Lévy vectors (per dimension).
-//! Dives evaluate `Y` and `Z` UNCLAMPED as MATLAB does (`clamp_dives` clamps them first, as
-//! the Python ports do) and compare with the hawk's cost from this iteration's sweep (MATLAB
-//! calls the objective again on the same point: same value, one call saved; a dive costs 1
-//! or 2 calls). Saturation to the box runs at the end of the step; MATLAB runs it just before
-//! the next evaluation, which is the same since nothing happens in between.
+//! Harris Hawks Optimization (HHO): A. A. Heidari et al., "Harris hawks optimization:
+//! Algorithm and applications", Future Generation Computer Systems 97 (2019) 849-872,
+//! doi:10.1016/j.future.2019.02.028. A port of the authors' MATLAB `HHO.m`; what it keeps
+//! and where it departs: `docs/porting-notes.md#hho--hhors`. "eq n" are the seed paper's.
 
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
@@ -248,96 +236,4 @@ fn progressive_rapid_dives(s: &mut Swarm, i: usize, dive: &Dive, f: &dyn Objecti
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::optim::testfns::Sphere;
-    use rand::SeedableRng;
-
-    fn exploring_share(tau: f64) -> f64 {
-        let (f, mut rng) = (Sphere::new(6), Rng::seed_from_u64(5));
-        let (mut s, mut hho) = (Swarm::new(&f, 100), Hho::default());
-        (0..100).for_each(|i| s.place_uniform(i, &mut rng));
-        hho.init(&mut s, &f, &mut rng);
-        s.tau = tau;
-        let mut n = 0;
-        for _ in 0..50 {
-            hho.step(&mut s, &f, &mut rng);
-            n += hho.last_explorations();
-        }
-        n as f64 / 5000.0
-    }
-
-    #[test]
-    fn no_hawk_explores_once_tau_passes_one_half() {
-        // |E| < 2 (1 - tau) <= 1: exploitation only.
-        assert_eq!(exploring_share(0.5), 0.0);
-        assert_eq!(exploring_share(0.8), 0.0);
-        // At tau = 0, |E| = 2 |E0| >= 1 with probability 1/2 (5000 draws: sd 0.007).
-        assert!((exploring_share(0.0) - 0.5).abs() < 0.03);
-        // At tau = 0.25, P(|E0| >= 2/3) = 1/3.
-        assert!((exploring_share(0.25) - 1.0 / 3.0).abs() < 0.03);
-    }
-
-    #[test]
-    fn dives_are_greedy_and_count_their_calls() {
-        let (f, mut rng) = (Sphere::new(3), Rng::seed_from_u64(1));
-        let mut s = Swarm::new(&f, 2);
-        let dive = Dive {
-            levy: Levy::new(1.5).unwrap(),
-            clamp: false,
-        };
-        s.row_mut(0).copy_from_slice(&[0.5, 0.0, 0.0]);
-        s.evaluate(&f, 0);
-        s.scratch.y.copy_from_slice(&[0.1, 0.0, 0.0]); // Y better: taken, one call
-        progressive_rapid_dives(&mut s, 0, &dive, &f, &mut rng);
-        assert_eq!(
-            (s.row(0), s.fx[0], s.eval.evals()),
-            (&[0.1, 0.0, 0.0][..], 0.1 * 0.1, 2)
-        );
-        s.row_mut(1).fill(0.0); // at the optimum: neither Y nor Z can beat it
-        s.evaluate(&f, 1);
-        s.scratch.y.copy_from_slice(&[3.0, -2.0, 1.0]);
-        progressive_rapid_dives(&mut s, 1, &dive, &f, &mut rng);
-        assert_eq!((s.row(1), s.eval.evals()), (&[0.0; 3][..], 5));
-    }
-
-    #[test]
-    fn dives_leave_the_box_only_when_not_clamped() {
-        use std::cell::Cell;
-        struct Outside(Sphere, Cell<u32>); // counts evaluations outside [-100, 100]
-        impl Objective for Outside {
-            fn dim(&self) -> usize {
-                self.0.dim()
-            }
-            fn lower(&self, j: usize) -> f64 {
-                self.0.lower(j)
-            }
-            fn upper(&self, j: usize) -> f64 {
-                self.0.upper(j)
-            }
-            fn cost(&self, x: &[f64]) -> f64 {
-                self.1
-                    .set(self.1.get() + u32::from(x.iter().any(|v| v.abs() > 100.0)));
-                self.0.cost(x)
-            }
-        }
-        for (clamp, outside) in [(false, true), (true, false)] {
-            let f = Outside(Sphere::shifted(6, 150.0), Cell::new(0));
-            let mut hho = Hho::new(HhoParams {
-                clamp_dives: clamp,
-                ..HhoParams::default()
-            })
-            .unwrap();
-            let b = crate::optim::Budget::Iterations(30);
-            crate::optim::minimize(
-                &mut hho,
-                &f,
-                crate::optim::Init::Uniform,
-                20,
-                b,
-                &mut Rng::seed_from_u64(2),
-            );
-            assert_eq!(f.1.get() > 0, outside, "clamp_dives = {clamp}");
-        }
-    }
-}
+mod tests;

@@ -1,20 +1,7 @@
-//! Sine Cosine Algorithm (SCA).
-//!
-//! S. Mirjalili, "SCA: A Sine Cosine Algorithm for solving optimization problems",
-//! Knowledge-Based Systems 96 (2016) 120-133, doi:10.1016/j.knosys.2015.12.022.
-//!
-//! A port of the author's MATLAB `SCA.m` v1.0 (notes §5), which evaluates the initial
-//! population BEFORE its main loop (the destination `P` starts as agent 1, then strict `<`)
-//! and then runs `t = 2..T`: update every coordinate with fresh `r2 = 2 pi rand`,
-//! `r3 = 2 rand`, `r4 = rand` (sine if `r4 < 0.5`, else cosine), then saturate, evaluate and
-//! update `P`. Here the initial evaluation is `init` (its N calls count towards the budget)
-//! and each `step` is one update-then-evaluate sweep.
-//!
-//! Progress: MATLAB's `r1 = a - t a / T` becomes `r1 = a (1 - tau)`. MATLAB counts the
-//! initial evaluation as iteration 1, so its sweeps see `t/T = 2/T .. 1`; ours see
-//! `tau = 0 .. (T-1)/T`, i.e. the same linear schedule one iteration earlier (EvoloPy's
-//! convention). An iteration budget `T` therefore buys `T` sweeps, not MATLAB's `T - 1`,
-//! and the final `r1 = 0` sweep (a sweep that cannot move anyone) is never run.
+//! Sine Cosine Algorithm (SCA): S. Mirjalili, Knowledge-Based Systems 96 (2016) 120-133,
+//! doi:10.1016/j.knosys.2015.12.022. A port of the author's MATLAB `SCA.m` v1.0; porting
+//! notes (initial evaluation in `init`, the `tau` schedule one iteration earlier than
+//! MATLAB's): `docs/porting-notes.md#sca--scars`.
 
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};

@@ -1,16 +1,6 @@
-//! Whale Optimization Algorithm (WOA).
-//!
-//! S. Mirjalili, A. Lewis, "The Whale Optimization Algorithm", Advances in Engineering
-//! Software 95 (2016) 51-67, doi:10.1016/j.advengsoft.2016.01.008.
-//!
-//! A port of the author's MATLAB `WOA.m` (notes §3). Each iteration: evaluate every whale,
-//! the leader `X*` is the best seen (strict `<`); `a = 2 - 2 tau`, `a2 = -1 - tau`; then per
-//! whale the scalars `A = 2 a r1 - a`, `C = 2 r2`, `l = (a2 - 1) rand + 1`, `p`, and per
-//! dimension: `p < 0.5` and `|A| >= 1` -> search for prey around a random whale drawn ANEW
-//! FOR EACH DIMENSION; `p < 0.5` and `|A| < 1` -> encircling the leader; `p >= 0.5` ->
-//! bubble-net spiral. Whales move in place (the random whale may already have moved).
-//! Saturation to the box at the end of the step (MATLAB: just before the next evaluation;
-//! the same thing).
+//! Whale Optimization Algorithm (WOA): S. Mirjalili, A. Lewis, Advances in Engineering
+//! Software 95 (2016) 51-67, doi:10.1016/j.advengsoft.2016.01.008. A port of the author's
+//! MATLAB `WOA.m`; porting notes: `docs/porting-notes.md#woa--woars`.
 
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
