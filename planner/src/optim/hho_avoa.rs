@@ -1,20 +1,7 @@
-//! HHO-AVOA, the hybrid of the seed paper.
-//!
-//! "A Hybrid HHO-AVOA for Path Planning of a Differential Wheeled Mobile Robot in Static and
-//! Dynamic Environments" (the seed paper of this project, `paper-hho-avoa.txt`), §II-D and
-//! Algorithm 3: "AVOA for global exploration, and when the value of F falls below 1, the
-//! algorithm seamlessly transitions to the HHO strategy for local exploitation".
-//!
-//! The "recommended reading" of Algorithm 3 (notes §9 items 16-19, §11), composed from the
-//! [`avoa`] and [`hho`] phase functions, none copied:
-//! ONE population (Alg 3 initialises hawks too but never uses them); each iteration
-//! evaluates every agent and updates the AVOA memories BV1/BV2; draws AVOA's per-iteration
-//! starvation term; then per agent `F` and `R`: `|F| >= 1` -> AVOA exploration (eqs 21/22);
-//! `|F| < 1` -> HHO's four besiege moves (eqs 7, 8, 13, 14) with the rabbit = BV1, an
-//! escaping energy `E = 2 (1 - tau)(2 rand - 1)` drawn per agent (Alg 3 never defines E),
-//! thresholds on `|E|`, `X_m` = current population mean, greedy dives. Because the gate is
-//! `F`, besieging agents may have `|E|` up to 2 early on (soft moves). Saturation to the
-//! box at the end of the iteration, dives as in HHO (unclamped unless `clamp_dives`).
+//! HHO-AVOA, the hybrid of the seed paper (§II-D, Algorithm 3): AVOA's exploration while
+//! the satiation `|F| >= 1`, HHO's besiege moves with the rabbit = BV1 once `|F| < 1`; one
+//! population, composed from the [`avoa`] and [`hho`] phase functions. The reading of
+//! Algorithm 3 and its sources: `docs/porting-notes.md#hho-avoa-the-hybrid--hho_avoars`.
 
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
@@ -140,36 +127,69 @@ mod tests {
     use crate::optim::testfns::Sphere;
     use rand::SeedableRng;
 
-    /// Share of agents sent to AVOA exploration, and evaluations per agent, at fixed `tau`.
-    fn shares(tau: f64) -> (f64, f64) {
+    /// Share of agents sent to AVOA exploration over `iters` steps at fixed `tau`, and
+    /// evaluations per agent.
+    fn shares(tau: f64, iters: usize) -> (f64, f64) {
         let (f, mut rng) = (Sphere::new(6), Rng::seed_from_u64(8));
         let (mut s, mut h) = (Swarm::new(&f, 100), HhoAvoa::default());
         (0..100).for_each(|i| s.place_uniform(i, &mut rng));
         h.init(&mut s, &f, &mut rng);
         s.tau = tau;
         let mut explored = 0;
-        for _ in 0..50 {
+        for _ in 0..iters {
             h.step(&mut s, &f, &mut rng);
             explored += h.last_explorations();
         }
-        (explored as f64 / 5000.0, s.eval.evals() as f64 / 5000.0)
+        let agent_steps = (100 * iters) as f64;
+        (
+            explored as f64 / agent_steps,
+            s.eval.evals() as f64 / agent_steps,
+        )
+    }
+
+    /// P(|F| >= 1) at `tau` for AVOA's `F = P1 (2 u - 1)`, `P1 = (2 r + 1)(1 - tau) + a`,
+    /// `a = h (sin^2.5(pi tau / 2) + cos(pi tau / 2) - 1)`, `r ~ U(0, 1)`, `h ~ U(-2, 2)`:
+    /// given P1 it is `max(0, 1 - 1/|P1|)`; midpoint rule over (r, h).
+    fn p_f_explores(tau: f64) -> f64 {
+        let angle = std::f64::consts::FRAC_PI_2 * tau;
+        let c = angle.sin().powf(2.5) + angle.cos() - 1.0;
+        let k = 400;
+        let mut sum = 0.0;
+        for i in 0..k {
+            for j in 0..k {
+                let (r, h) = (
+                    (i as f64 + 0.5) / k as f64,
+                    -2.0 + 4.0 * (j as f64 + 0.5) / k as f64,
+                );
+                let p1 = ((2.0 * r + 1.0) * (1.0 - tau) + h * c).abs();
+                sum += (1.0 - 1.0 / p1).max(0.0);
+            }
+        }
+        sum / (k * k) as f64
     }
 
     #[test]
     fn explores_exactly_when_f_reaches_one() {
-        // tau = 0: P(|F| >= 1) = 1 - ln(3)/2 = 0.4507 (F as in AVOA; sd over 50 iterations
-        // is dominated by the per-iteration P1, about 0.02).
-        let (early, _) = shares(0.0);
-        assert!((early - (1.0 - 3f64.ln() / 2.0)).abs() < 0.08, "{early}");
-        // tau >= 0.9: |F| < 0.56, never exploration.
-        assert_eq!(shares(0.9).0, 0.0);
+        // The gate is AVOA's |F| (Alg 3), not HHO's |E| = 2 (1 - tau) |2 rand - 1|; the two
+        // give different shares, so each case fails for the wrong gate.
+        // tau = 0: |F| gives 1 - ln(3)/2 = 0.4507, |E| would give 0.5 (400 iterations: the
+        // per-iteration P1 dominates the spread, sd about 0.009; |E|'s sd is 0.0025).
+        let (early, _) = shares(0.0, 400);
+        assert!((p_f_explores(0.0) - (1.0 - 3f64.ln() / 2.0)).abs() < 1e-4);
+        assert!((early - p_f_explores(0.0)).abs() < 0.025, "{early}");
+        // tau = 0.5: |E| = |2 rand - 1| < 1 never explores; |F| still does, P = 0.0994.
+        let (half, _) = shares(0.5, 400);
+        assert!((p_f_explores(0.5) - 0.0994).abs() < 1e-3);
+        assert!((half - p_f_explores(0.5)).abs() < 0.02, "{half}");
+        // tau >= 0.9: |F| < 0.56, never exploration (|E| could reach 0.2: no difference).
+        assert_eq!(shares(0.9, 50).0, 0.0);
     }
 
     #[test]
     fn exploitation_is_hho_besiege_with_its_greedy_dives() {
         // Only HHO's dives call the objective inside the sweep: with r < 0.5 (half the
         // agents) one or two extra calls each. AVOA's exploitation would make none.
-        let (_, per_agent) = shares(0.95);
+        let (_, per_agent) = shares(0.95, 50);
         assert!((1.4..2.0).contains(&per_agent), "{per_agent}");
     }
 }
