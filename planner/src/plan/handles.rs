@@ -24,78 +24,79 @@ pub const KEEP_ABOVE: usize = 2;
 /// 8 left the 64-disc worlds with a p90 gap of 25 %, 12 brought it to 9 %).
 pub const AUTO_MAX: usize = 12;
 
-/// The best fit of `routes` with `n` handling points: `(qualifies, collision-free length)`.
-#[allow(clippy::too_many_arguments)]
-fn try_n(
-    n: usize,
-    routes: &[Vec<Point2>],
-    exact: f64,
-    start: Point2,
-    goal: Point2,
-    obstacles: &[Disc],
-    bounds: [f64; 2],
-    params: PathParams,
-) -> (bool, Option<f64>) {
-    // The still world's cost: a clear fit's cost is its length.
-    let p = PathParams {
-        handles: n,
-        motion: None,
-        ..params
-    };
-    let Ok(problem) = PathProblem::new(start, goal, obstacles, bounds, p) else {
-        return (false, None);
-    };
-    let mut best: Option<f64> = None;
-    for route in routes {
-        let z = problem.fit(route);
-        // A clear polyline has no sample inside an obstacle: its cost is its length.
-        if problem.collision_free(&z) {
-            let length = problem.cost(&z);
-            if best.is_none_or(|l| length < l) {
-                best = Some(length);
-            }
-        }
-    }
-    (
-        best.is_some_and(|l| l <= exact * (1.0 + LENGTH_TOLERANCE)),
-        best,
-    )
+/// What the choice fits: the exact route grown by each of [`ROUTE_MARGINS`] (resampled),
+/// the exact path's length, and the world and path model to fit them in.
+#[derive(Debug, Clone, Copy)]
+pub struct Fitting<'a> {
+    /// The grown routes, resampled.
+    pub routes: &'a [Vec<Point2>],
+    /// The exact shortest path's length.
+    pub exact: f64,
+    /// Start of the path.
+    pub start: Point2,
+    /// Goal of the path.
+    pub goal: Point2,
+    /// The obstacles the fits must clear.
+    pub obstacles: &'a [Disc],
+    /// The box of the handling points.
+    pub bounds: [f64; 2],
+    /// The path model (its `handles` is replaced by each n tried).
+    pub params: PathParams,
 }
 
-/// The number of handling points for `routes` (the exact route grown by each of
-/// [`ROUTE_MARGINS`], resampled) whose exact length is `exact`, between `min` and `max`;
-/// `previous` is the last call's choice.
-#[allow(clippy::too_many_arguments)]
-pub fn choose(
-    routes: &[Vec<Point2>],
-    exact: f64,
-    start: Point2,
-    goal: Point2,
-    obstacles: &[Disc],
-    bounds: [f64; 2],
-    params: PathParams,
-    (min, max): (usize, usize),
-    previous: Option<usize>,
-) -> usize {
-    let max = max.max(min);
-    let at = |n: usize| try_n(n, routes, exact, start, goal, obstacles, bounds, params);
-    let mut fallback: Option<(usize, f64)> = None;
-    let mut chosen = None;
-    for n in min..=max {
-        let (ok, len) = at(n);
-        if let Some(l) = len
-            && fallback.is_none_or(|(_, b)| l < b)
-        {
-            fallback = Some((n, l));
+impl Fitting<'_> {
+    /// The best fit of the routes with `n` handling points: `(qualifies, collision-free
+    /// length)`.
+    fn try_n(&self, n: usize) -> (bool, Option<f64>) {
+        // The still world's cost: a clear fit's cost is its length.
+        let p = PathParams {
+            handles: n,
+            motion: None,
+            ..self.params
+        };
+        let Ok(problem) = PathProblem::new(self.start, self.goal, self.obstacles, self.bounds, p)
+        else {
+            return (false, None);
+        };
+        let mut best: Option<f64> = None;
+        for route in self.routes {
+            let z = problem.fit(route);
+            // A clear polyline has no sample inside an obstacle: its cost is its length.
+            if problem.collision_free(&z) {
+                let length = problem.cost(&z);
+                if best.is_none_or(|l| length < l) {
+                    best = Some(length);
+                }
+            }
         }
-        if ok {
-            chosen = Some(n);
-            break;
-        }
+        (
+            best.is_some_and(|l| l <= self.exact * (1.0 + LENGTH_TOLERANCE)),
+            best,
+        )
     }
-    let chosen = chosen.or(fallback.map(|(n, _)| n)).unwrap_or(max);
-    match previous {
-        Some(p) if p > chosen && p <= chosen + KEEP_ABOVE && p <= max && at(p).0 => p,
-        _ => chosen,
+
+    /// The number of handling points, between `min` and `max`; `previous` is the last
+    /// call's choice.
+    pub fn choose(&self, (min, max): (usize, usize), previous: Option<usize>) -> usize {
+        let max = max.max(min);
+        let mut fallback: Option<(usize, f64)> = None;
+        let mut chosen = None;
+        for n in min..=max {
+            let (ok, len) = self.try_n(n);
+            if let Some(l) = len
+                && fallback.is_none_or(|(_, b)| l < b)
+            {
+                fallback = Some((n, l));
+            }
+            if ok {
+                chosen = Some(n);
+                break;
+            }
+        }
+        let chosen = chosen.or(fallback.map(|(n, _)| n)).unwrap_or(max);
+        match previous {
+            Some(p) if p > chosen && p <= chosen + KEEP_ABOVE && p <= max && self.try_n(p).0 => p,
+            _ => chosen,
+        }
     }
 }

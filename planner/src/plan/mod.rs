@@ -339,7 +339,7 @@ impl Planner {
     }
 
     /// The handling points of this call: `path.handles`, or with `Handles::Auto` (refined)
-    /// the choice of [`handles::choose`] on the exact route grown by its margin.
+    /// the choice of [`handles::Fitting::choose`] on the exact route grown by its margin.
     fn choose_handles(
         &mut self,
         world: &World<'_>,
@@ -368,17 +368,16 @@ impl Planner {
             return Ok(self.handles);
         }
         let previous = self.last_population.is_some().then_some(self.handles);
-        Ok(handles::choose(
-            &routes,
+        let fitting = handles::Fitting {
+            routes: &routes,
             exact,
-            world.start,
-            world.goal,
-            world.obstacles,
-            self.cfg.bounds,
-            self.cfg.path,
-            (base, max),
-            previous,
-        ))
+            start: world.start,
+            goal: world.goal,
+            obstacles: world.obstacles,
+            bounds: self.cfg.bounds,
+            params: self.cfg.path,
+        };
+        Ok(fitting.choose((base, max), previous))
     }
 
     /// Switches to `handles` handling points: the scratch and the warm-start population
