@@ -83,7 +83,7 @@ fn one_step_of_each_optimizer_allocates_nothing() {
             opt.step(&mut s, &f, &mut rng);
             let n = allocations() - before;
             assert!(
-                t < 2 || n == 0,
+                n == 0,
                 "{}: {n} allocations in step {t}",
                 opt.name()
             );
