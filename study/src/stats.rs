@@ -320,7 +320,7 @@ mod tests {
         let tied = ranksum(&[3.0; 5], &[3.0; 7]);
         assert_eq!((tied.z, tied.p), (0.0, 1.0));
         let one_each = ranksum(&[1.0], &[2.0]);
-        assert!(one_each.p > 0.0 && one_each.p <= 1.0);
+        assert_eq!((one_each.z, one_each.p), (0.0, 1.0)); // |w - mean| = 0.5: corrected to 0
     }
 
     #[test]

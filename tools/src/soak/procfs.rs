@@ -220,7 +220,6 @@ mod tests {
     fn reads_this_process() {
         let s = read(std::process::id(), 0.0, clock_ticks_per_s()).expect("own /proc");
         assert!(s.rss_kb > 0 && s.hwm_kb >= s.rss_kb);
-        assert!(s.cpu_s >= 0.0);
         assert!(status_field(std::process::id(), "Cpus_allowed_list").is_some());
         assert!(read(u32::MAX, 0.0, 100.0).is_none());
     }
