@@ -147,7 +147,7 @@ pub fn algorithm_name(code: u32) -> Option<&'static str> {
 }
 
 /// The `ALGORITHM_*` code of a display name, case-insensitive (`"hho-avoa"` → 1).
-pub fn algorithm_code(name: &str) -> Option<u32> {
+pub fn algorithm_code_named(name: &str) -> Option<u32> {
     ALGORITHM_NAMES
         .iter()
         .position(|n| n.eq_ignore_ascii_case(name))
@@ -512,10 +512,10 @@ mod tests {
     fn algorithm_codes_and_names_round_trip() {
         for code in ALGORITHM_NONE..=ALGORITHM_EXACT {
             let name = algorithm_name(code).unwrap();
-            assert_eq!(algorithm_code(name), Some(code));
+            assert_eq!(algorithm_code_named(name), Some(code));
         }
-        assert_eq!(algorithm_code("hho-avoa"), Some(ALGORITHM_HHO_AVOA));
+        assert_eq!(algorithm_code_named("hho-avoa"), Some(ALGORITHM_HHO_AVOA));
         assert_eq!(algorithm_name(8), None);
-        assert_eq!(algorithm_code("pso"), None);
+        assert_eq!(algorithm_code_named("pso"), None);
     }
 }
