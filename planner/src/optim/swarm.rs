@@ -185,21 +185,45 @@ impl Swarm {
     }
 
     /// Column mean of the population as it stands now into `scratch.mean`.
+    ///
+    /// Each column is summed from agent 0 to agent N-1 in a local accumulator, four columns
+    /// at a time (the same sums, bit for bit, as adding into `mean` row by row; HHO calls
+    /// this once per exploring or hard-diving hawk, so it is on the hot path).
     pub fn update_mean(&mut self) {
         let (d, n) = (self.d, self.n as f64);
-        self.scratch.mean.fill(0.0);
-        for row in self.x.chunks_exact(d) {
-            for (m, v) in self.scratch.mean.iter_mut().zip(row) {
-                *m += v;
+        let mut j = 0;
+        while j + 4 <= d {
+            let acc = column_sums::<4>(&self.x, d, j);
+            for (m, a) in self.scratch.mean[j..j + 4].iter_mut().zip(acc) {
+                *m = a / n;
             }
+            j += 4;
         }
-        self.scratch.mean.iter_mut().for_each(|m| *m /= n);
+        while j < d {
+            let [a] = column_sums::<1>(&self.x, d, j);
+            self.scratch.mean[j] = a / n;
+            j += 1;
+        }
     }
 
     /// A uniformly random agent index (MATLAB's `floor(N*rand + 1)`).
     pub fn random_agent(&self, rng: &mut Rng) -> usize {
         rng.random_range(0..self.n)
     }
+}
+
+/// The sums of columns `j..j + W` of the row-major `x` (`d` columns), each from row 0 down.
+#[inline(always)]
+fn column_sums<const W: usize>(x: &[f64], d: usize, j: usize) -> [f64; W] {
+    let mut acc = [0.0; W];
+    for row in x.chunks_exact(d) {
+        if let Some(c) = row[j..].first_chunk::<W>() {
+            for (a, v) in acc.iter_mut().zip(c) {
+                *a += v;
+            }
+        }
+    }
+    acc
 }
 
 #[cfg(test)]
