@@ -2,7 +2,7 @@
 //! 10, 20 and 50 ms budgets (`plan/<variant>/<ms>`), and, printed before the timings, the
 //! length each reaches over seeds 0..19 (median and worst gap to the exact shortest path,
 //! collision-free count).
-//! Run: `cargo bench -p planner-daemon --bench plan -- --warm-up-time 1 --measurement-time 5`.
+//! Run: `cargo bench -p planner --bench plan -- --warm-up-time 1 --measurement-time 5`.
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented `pub fn benches`
 
