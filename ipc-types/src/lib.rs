@@ -40,8 +40,8 @@ pub use path::{
     ALGORITHM_NONE, ALGORITHM_SCA, ALGORITHM_WOA, MAX_WAYPOINTS, PATH_EVADE, PATH_NO_PATH, PATH_OK,
     PATH_PHASE_EARLY, PATH_PHASE_FINAL, PATH_REASON_GOAL_COVERED, PATH_REASON_GOAL_WALLED_IN,
     PATH_REASON_NONE, PATH_REASON_NOT_FOUND, PATH_REASON_STALE, PATH_REASON_START_COVERED,
-    PATH_REASON_THREATENED, PATH_STALE, PATH_STANDOFF, PATH_UNSAFE, PlannedPath, algorithm_code_named,
-    algorithm_name, path_is_followable, path_reason_name, path_status_name,
+    PATH_REASON_THREATENED, PATH_STALE, PATH_STANDOFF, PATH_UNSAFE, PlannedPath,
+    algorithm_code_named, algorithm_name, path_is_followable, path_reason_name, path_status_name,
 };
 pub use robot_state::{
     NO_SEQ, PoseWire, ROBOT_COLLIDING, ROBOT_EVADING, ROBOT_REACHED, ROBOT_SAFETY_SLOW,

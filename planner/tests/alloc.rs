@@ -82,11 +82,7 @@ fn one_step_of_each_optimizer_allocates_nothing() {
             let before = allocations();
             opt.step(&mut s, &f, &mut rng);
             let n = allocations() - before;
-            assert!(
-                n == 0,
-                "{}: {n} allocations in step {t}",
-                opt.name()
-            );
+            assert!(n == 0, "{}: {n} allocations in step {t}", opt.name());
         }
     }
 }
