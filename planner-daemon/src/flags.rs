@@ -139,7 +139,7 @@ mod tests {
         let sut = parse(&[]).unwrap();
         assert_eq!(
             (sut.algorithm, sut.variant),
-            (Algorithm::Hybrid, Variant::Refined)
+            (Algorithm::HhoAvoa, Variant::Refined)
         );
         assert_eq!(
             (sut.agents, sut.handles, sut.seed),

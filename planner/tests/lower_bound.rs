@@ -25,7 +25,7 @@ proptest! {
         let runs = Algorithm::ALL
             .iter()
             .map(|&a| (a, Variant::Paper))
-            .chain([(Algorithm::Hybrid, Variant::Refined)]);
+            .chain([(Algorithm::HhoAvoa, Variant::Refined)]);
         for (algorithm, variant) in runs {
             let cfg = PlannerConfig { algorithm, variant, agents: 20, warm_start: false, ..PlannerConfig::default() };
             let plan = Planner::new(cfg, seed).unwrap().plan(&world, Budget::Evaluations(1_500)).unwrap();

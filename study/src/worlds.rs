@@ -101,7 +101,7 @@ impl BenchVariant {
     /// The planner configuration (point robot, `bounds`).
     pub fn config(self, bounds: [f64; 2], agents: usize) -> PlannerConfig {
         let base = PlannerConfig {
-            algorithm: Algorithm::Hybrid,
+            algorithm: Algorithm::HhoAvoa,
             agents,
             bounds,
             warm_start: false,

@@ -8,7 +8,7 @@ use super::{Avoa, Gwo, Hho, HhoAvoa, Optimizer, Sca, Woa};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Algorithm {
     /// HHO-AVOA, the paper's hybrid.
-    Hybrid,
+    HhoAvoa,
     /// Harris Hawks Optimization.
     Hho,
     /// African Vultures Optimization Algorithm.
@@ -24,7 +24,7 @@ pub enum Algorithm {
 impl Algorithm {
     /// All six, the hybrid first (the order of the paper's tables).
     pub const ALL: [Algorithm; 6] = [
-        Self::Hybrid,
+        Self::HhoAvoa,
         Self::Hho,
         Self::Avoa,
         Self::Woa,
@@ -35,7 +35,7 @@ impl Algorithm {
     /// The name accepted by [`FromStr`] and printed by [`fmt::Display`].
     pub fn as_str(self) -> &'static str {
         match self {
-            Self::Hybrid => "hybrid",
+            Self::HhoAvoa => "hybrid",
             Self::Hho => "hho",
             Self::Avoa => "avoa",
             Self::Woa => "woa",
@@ -69,7 +69,7 @@ impl FromStr for Algorithm {
 /// `alg` with its paper's default parameters.
 pub fn build(alg: Algorithm) -> Box<dyn Optimizer> {
     match alg {
-        Algorithm::Hybrid => Box::new(HhoAvoa::default()),
+        Algorithm::HhoAvoa => Box::new(HhoAvoa::default()),
         Algorithm::Hho => Box::new(Hho::default()),
         Algorithm::Avoa => Box::new(Avoa::default()),
         Algorithm::Woa => Box::new(Woa::default()),

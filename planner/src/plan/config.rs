@@ -138,7 +138,7 @@ pub struct PlannerConfig {
 impl Default for PlannerConfig {
     fn default() -> Self {
         Self {
-            algorithm: Algorithm::Hybrid,
+            algorithm: Algorithm::HhoAvoa,
             variant: Variant::Refined,
             agents: 100,
             path: PathParams::default(),

@@ -42,7 +42,7 @@ pub fn obstacle_discs(snapshot: &ObstacleSnapshot, now_ns: u64) -> Result<Vec<Di
 /// The wire code (`ALGORITHM_*`) of an optimizer.
 pub fn algorithm_code(algorithm: Algorithm) -> u32 {
     match algorithm {
-        Algorithm::Hybrid => ALGORITHM_HHO_AVOA,
+        Algorithm::HhoAvoa => ALGORITHM_HHO_AVOA,
         Algorithm::Hho => ALGORITHM_HHO,
         Algorithm::Avoa => ALGORITHM_AVOA,
         Algorithm::Woa => ALGORITHM_WOA,

@@ -73,8 +73,8 @@ pub fn table3_paragraph(r: &ModeResult, s: &ModeStats, trials: usize) -> String 
         t,
         "**Against the paper's Table 3 ({env}).** The paper reports the hybrid at {:.2} m and {:.2} s \
          and a {il:.2} % / {id:.2} % improvement over \"its strongest competitor, AVOA\"",
-        pl.get(Algorithm::Hybrid).unwrap_or(f64::NAN),
-        pd.get(Algorithm::Hybrid).unwrap_or(f64::NAN)
+        pl.get(Algorithm::HhoAvoa).unwrap_or(f64::NAN),
+        pd.get(Algorithm::HhoAvoa).unwrap_or(f64::NAN)
     );
     if mode == Mode::Dynamic {
         let (h, a) = (7.75, 9.19);

@@ -31,7 +31,7 @@ pub enum Contender {
 impl Contender {
     /// All seven, in the order of the tables: the hybrid, the five baselines, the refined hybrid.
     pub const ALL: [Contender; 7] = [
-        Self::Paper(Algorithm::Hybrid),
+        Self::Paper(Algorithm::HhoAvoa),
         Self::Paper(Algorithm::Hho),
         Self::Paper(Algorithm::Avoa),
         Self::Paper(Algorithm::Woa),
@@ -41,7 +41,7 @@ impl Contender {
     ];
 
     /// The hybrid in its paper variant: the reference of every rank-sum test.
-    pub const HYBRID: Contender = Self::Paper(Algorithm::Hybrid);
+    pub const HYBRID: Contender = Self::Paper(Algorithm::HhoAvoa);
 
     /// The command-line and file name (`hybrid`, `hho`, ..., `refined`).
     pub fn name(self) -> &'static str {
@@ -55,7 +55,7 @@ impl Contender {
     pub fn algorithm(self) -> Algorithm {
         match self {
             Self::Paper(a) => a,
-            Self::Refined => Algorithm::Hybrid,
+            Self::Refined => Algorithm::HhoAvoa,
         }
     }
 
@@ -69,7 +69,7 @@ impl Contender {
 
     /// True for the five paper-variant baselines (HHO, AVOA, WOA, GWO, SCA).
     pub fn is_baseline(self) -> bool {
-        matches!(self, Self::Paper(a) if a != Algorithm::Hybrid)
+        matches!(self, Self::Paper(a) if a != Algorithm::HhoAvoa)
     }
 }
 
@@ -319,7 +319,7 @@ mod tests {
         }
         assert_eq!(
             Contender::Refined.algorithm(),
-            Algorithm::Hybrid,
+            Algorithm::HhoAvoa,
             "refined runs the hybrid"
         );
         assert_eq!(Contender::Refined.variant(), Variant::Refined);

@@ -22,7 +22,7 @@ impl PaperRow {
 const fn row(hybrid: f64, hho: f64, avoa: f64, woa: f64, gwo: f64, sca: f64) -> PaperRow {
     PaperRow {
         values: [
-            (Algorithm::Hybrid, hybrid),
+            (Algorithm::HhoAvoa, hybrid),
             (Algorithm::Hho, hho),
             (Algorithm::Avoa, avoa),
             (Algorithm::Woa, woa),

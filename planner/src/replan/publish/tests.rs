@@ -106,7 +106,7 @@ fn message_from_a_plan_carries_its_inputs_and_facts() {
         &plan,
         &w,
         CLEARANCE,
-        Algorithm::Hybrid,
+        Algorithm::HhoAvoa,
         &provenance(),
         TIMING,
     );
@@ -178,7 +178,7 @@ fn a_path_through_an_inflated_obstacle_is_never_ok_whatever_the_plan_claims() {
         &plan,
         &w,
         CLEARANCE,
-        Algorithm::Hybrid,
+        Algorithm::HhoAvoa,
         &provenance(),
         TIMING,
     );
@@ -211,7 +211,7 @@ fn the_status_needs_two_finite_waypoints() {
         &claimed_plan(bad),
         &w,
         CLEARANCE,
-        Algorithm::Hybrid,
+        Algorithm::HhoAvoa,
         &provenance(),
         TIMING,
     );
@@ -236,7 +236,7 @@ fn a_walled_in_goal_is_no_path() {
         &plan,
         &w,
         CLEARANCE,
-        Algorithm::Hybrid,
+        Algorithm::HhoAvoa,
         &provenance(),
         TIMING,
     );
@@ -276,7 +276,7 @@ fn a_start_inside_the_margin_may_leave_it_but_not_go_deeper() {
         &plan,
         &w,
         CLEARANCE,
-        Algorithm::Hybrid,
+        Algorithm::HhoAvoa,
         &provenance(),
         TIMING,
     );
@@ -352,7 +352,7 @@ fn failed_and_stale_messages_are_never_ok() {
         &plan_on(&w),
         &w,
         CLEARANCE,
-        Algorithm::Hybrid,
+        Algorithm::HhoAvoa,
         &provenance(),
         TIMING,
     );
