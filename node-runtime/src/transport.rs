@@ -246,6 +246,42 @@ pub fn open_node(name: &str, config: &Config) -> Result<Node<Svc>, NodeOpenError
     Ok(node)
 }
 
+/// Why [`serve`] ended other than on a signal.
+#[derive(Debug, thiserror::Error)]
+pub enum ServeError {
+    /// The WaitSet failed.
+    #[error("wait in the WaitSet: {0:?}")]
+    Wait(iceoryx2::waitset::WaitSetRunError),
+    /// The WaitSet stopped for another reason than a signal.
+    #[error("the WaitSet stopped unexpectedly: {0:?}")]
+    Stopped(iceoryx2::waitset::WaitSetRunResult),
+}
+
+/// A daemon's event loop: runs `on_event` for every wake of `waitset` until SIGINT or
+/// SIGTERM (`Ok`). `epoll_wait` also fails with EINTR when the process is stopped and
+/// continued (SIGSTOP/SIGTSTP, then SIGCONT), which iceoryx2 reports as `Interrupt`: the loop
+/// waits again. A real SIGINT/SIGTERM is still pending then, and the next call returns
+/// `TerminationRequest`.
+pub fn serve<F>(waitset: &WaitSet<Svc>, mut on_event: F) -> Result<(), ServeError>
+where
+    F: FnMut(WaitSetAttachmentId<Svc>),
+{
+    use iceoryx2::waitset::WaitSetRunResult;
+    loop {
+        let result = waitset
+            .wait_and_process(|id| {
+                on_event(id);
+                CallbackProgression::Continue
+            })
+            .map_err(ServeError::Wait)?;
+        match result {
+            WaitSetRunResult::Interrupt => continue,
+            WaitSetRunResult::TerminationRequest => return Ok(()),
+            other => return Err(ServeError::Stopped(other)),
+        }
+    }
+}
+
 /// Runs `create` until it succeeds or fails with something other than `is_full`, cleaning
 /// up dead nodes between attempts (the restart race of the iceoryx2 FAQ).
 fn retry_when_full<R, E>(

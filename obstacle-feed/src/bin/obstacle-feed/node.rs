@@ -8,9 +8,8 @@
 
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use iceoryx2::prelude::*;
-use iceoryx2::waitset::WaitSetRunResult;
 use ipc_types::ObstacleSnapshot;
 use node_runtime::transport::{Svc, Topic, iceoryx_config, open_node};
 use tracing::{debug, info, warn};
@@ -59,30 +58,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         last_progress: Instant::now(),
     };
     feed.publish(&mut topic);
-    // epoll_wait also fails with EINTR when the process is stopped and continued
-    // (SIGSTOP/SIGTSTP, then SIGCONT), which iceoryx2 reports as `Interrupt`: wait again. A
-    // real SIGINT/SIGTERM is still pending then, and the next call returns TerminationRequest.
-    let result = loop {
-        let result = waitset
-            .wait_and_process(|id| {
-                if id.has_event_from(&tick) {
-                    feed.field.step();
-                    feed.publish(&mut topic);
-                }
-                CallbackProgression::Continue
-            })
-            .context("wait in the WaitSet")?;
-        if result != WaitSetRunResult::Interrupt {
-            break result;
+    node_runtime::transport::serve(&waitset, |id| {
+        if id.has_event_from(&tick) {
+            feed.field.step();
+            feed.publish(&mut topic);
         }
-    };
-    match result {
-        WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt => {
-            info!(published = feed.published, "stopping on signal");
-            Ok(())
-        }
-        other => bail!("the WaitSet stopped unexpectedly: {other:?}"),
-    }
+    })?;
+    info!(published = feed.published, "stopping on signal");
+    Ok(())
 }
 
 /// The moving field and the publishing counters.

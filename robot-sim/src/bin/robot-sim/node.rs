@@ -11,9 +11,8 @@
 
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use iceoryx2::prelude::*;
-use iceoryx2::waitset::WaitSetRunResult;
 use ipc_types::{
     Goal, Message, MessageError, MessageErrorKind, ObstacleSnapshot, PlannedPath, RobotState,
     SeqEvent, SeqTracker, now_ns,
@@ -65,32 +64,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut driver = Driver::new(sim, cfg.dt.as_secs_f64());
     driver.bounds = [cfg.scenario.lb, cfg.scenario.ub];
     driver.tick(&ports);
-    // epoll_wait also fails with EINTR when the process is stopped and continued
-    // (SIGSTOP/SIGTSTP, then SIGCONT), which iceoryx2 reports as `Interrupt`: wait again. A
-    // real SIGINT/SIGTERM is still pending then, and the next call returns TerminationRequest.
-    let result = loop {
-        let result = waitset
-            .wait_and_process(|id| {
-                if id.has_event_from(&path_wake) {
-                    driver.take_path(&ports);
-                }
-                if id.has_event_from(&tick) {
-                    driver.tick(&ports);
-                }
-                CallbackProgression::Continue
-            })
-            .context("wait in the WaitSet")?;
-        if result != WaitSetRunResult::Interrupt {
-            break result;
+    node_runtime::transport::serve(&waitset, |id| {
+        if id.has_event_from(&path_wake) {
+            driver.take_path(&ports);
         }
-    };
-    match result {
-        WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt => {
-            info!(published = driver.published, "stopping on signal");
-            Ok(())
+        if id.has_event_from(&tick) {
+            driver.tick(&ports);
         }
-        other => bail!("the WaitSet stopped unexpectedly: {other:?}"),
-    }
+    })?;
+    info!(published = driver.published, "stopping on signal");
+    Ok(())
 }
 
 /// The simulator's ports (borrowed by the WaitSet callback, never mutated).
