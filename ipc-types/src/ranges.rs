@@ -7,6 +7,7 @@
 //! A value is in range when `lo <= v <= hi` (`lo < v` when `lo_open`); `rule` states what
 //! depends on other inputs (e.g. "inside `bounds`"), checked by the loader next to the range.
 
+use core::f64::consts::TAU;
 use core::fmt::Write as _;
 
 use crate::obstacles::{MAX_OBSTACLES, MAX_SPEED_BOUND_MPS, OBSTACLES_KNOWN_FLAGS};
@@ -73,6 +74,28 @@ impl Range {
             rule: "",
             why,
         }
+    }
+
+    /// `[lo, hi]` of a real number, no rule.
+    pub const fn real(
+        input: &'static str,
+        unit: &'static str,
+        lo: f64,
+        hi: f64,
+        why: &'static str,
+    ) -> Self {
+        Self::new(input, unit, Kind::Real, lo, hi, why)
+    }
+
+    /// A coordinate (or list or point of them) in metres within ±[`WORLD_LIMIT_M`].
+    pub const fn world(input: &'static str, kind: Kind, why: &'static str) -> Self {
+        Self::new(input, "m", kind, -WORLD_LIMIT_M, WORLD_LIMIT_M, why)
+    }
+
+    /// The same range of an integer.
+    pub const fn integer(mut self) -> Self {
+        self.kind = Kind::Integer;
+        self
     }
 
     /// The same range with `lo` excluded.
@@ -178,113 +201,82 @@ pub const SCENARIO: &[Range] = &[
         64.0,
         "names the namespace and seeds the Monte Carlo draw",
     ),
-    Range::new(
-        "bounds",
-        "m",
-        Kind::List,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
-        "±10 km: larger is a unit error (mm)",
-    )
-    .rule("lb < ub"),
-    Range::new(
+    Range::world("bounds", Kind::List, "±10 km: larger is a unit error (mm)").rule("lb < ub"),
+    Range::world(
         "start",
-        "m",
         Kind::Point,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
         "the robot starts in the world, not in an obstacle",
     )
     .rule("inside `bounds`, outside every obstacle"),
-    Range::new(
-        "goal",
-        "m",
-        Kind::Point,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
-        "a goal the planner can reach",
-    )
-    .rule("inside `bounds`, outside every obstacle"),
-    Range::new(
+    Range::world("goal", Kind::Point, "a goal the planner can reach")
+        .rule("inside `bounds`, outside every obstacle"),
+    Range::real(
         "start_heading",
         "rad",
-        Kind::Real,
-        -core::f64::consts::TAU,
-        core::f64::consts::TAU,
+        -TAU,
+        TAU,
         "one turn either way; larger is a value in degrees",
     ),
-    Range::new(
+    Range::real(
         "start_jitter",
         "m",
-        Kind::Real,
         0.0,
         WORLD_LIMIT_M,
         "radius of the Monte Carlo start disc",
     )
     .rule("at most ub − lb"),
-    Range::new(
+    Range::real(
         "goal_jitter",
         "m",
-        Kind::Real,
         0.0,
         WORLD_LIMIT_M,
         "radius of the Monte Carlo goal disc",
     )
     .rule("at most ub − lb"),
-    Range::new(
+    Range::real(
         "obstacles",
         "entries",
-        Kind::Integer,
         0.0,
         MAX_OBSTACLES as f64,
         "a snapshot holds 64",
-    ),
-    Range::new(
+    )
+    .integer(),
+    Range::world(
         "obstacles[i].x",
-        "m",
         Kind::Real,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
         "±10 km: larger is a unit error",
     ),
-    Range::new(
+    Range::world(
         "obstacles[i].y",
-        "m",
         Kind::Real,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
         "±10 km: larger is a unit error",
     ),
-    Range::new(
+    Range::real(
         "obstacles[i].r",
         "m",
-        Kind::Real,
         0.0,
         WORLD_LIMIT_M,
         "a disc has a positive radius",
     )
     .open_lo(),
-    Range::new(
+    Range::real(
         "dynamics.period_s",
         "s",
-        Kind::Real,
         1e-3,
         3600.0,
         "1 ms to 1 h, as `--period-ms`: faster floods the topic",
     ),
-    Range::new(
+    Range::real(
         "dynamics.radius",
         "m",
-        Kind::Real,
         0.0,
         WORLD_LIMIT_M,
         "how far an obstacle strays from home",
     )
     .open_lo(),
-    Range::new(
+    Range::real(
         "dynamics.max_step",
         "m",
-        Kind::Real,
         0.0,
         WORLD_LIMIT_M,
         "longest step per period",
@@ -292,209 +284,243 @@ pub const SCENARIO: &[Range] = &[
     .rule("min(max_step, 2 radius) / period_s ≤ 50 m/s, the speed bound a snapshot carries"),
 ];
 
+/// The fastest a robot may report driving (m/s): ten times the paper's `v_max` of 0.5 m/s,
+/// faster than any differential-drive robot sharing a floor with people; more is a unit error
+/// (mm/s) or garbage.
+pub const MAX_ROBOT_SPEED_MPS: f64 = 5.0;
+
+/// The fastest a robot may report turning (rad/s): ten times the paper's `w_max` of 3 rad/s;
+/// more is a value in degrees per second or garbage.
+pub const MAX_ROBOT_TURN_RATE_RADPS: f64 = 30.0;
+
+/// The most negative clearance a robot may report (m): a robot of at most 10 m radius inside a
+/// disc of at most [`WORLD_LIMIT_M`] radius overlaps it by less than twice the world limit.
+pub const MIN_CLEARANCE_M: f64 = -2.0 * WORLD_LIMIT_M;
+
+const GOAL_RULE: &str =
+    "the planner and the simulator also require it inside their scenario's `bounds`";
+
 /// The ranges of the message fields a receiver checks ([`crate::Message::validate`]); a
 /// snapshot's obstacle fields apply to each of its `count` obstacles, a path's waypoints to
 /// each of its `count`.
 pub const MESSAGES: &[Range] = &[
-    Range::new(
+    Range::real(
         "*.header.stamp_ns",
         "ns",
-        Kind::Integer,
         0.0,
         f64::INFINITY,
         "CLOCK_MONOTONIC of the sender",
     )
+    .integer()
     .rule(const_format_tolerance()),
-    Range::new(
+    Range::world(
         "Goal.x",
-        "m",
         Kind::Real,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
         "a goal in millimetres or garbage is no goal",
     )
-    .rule("the planner and the simulator also require it inside their scenario's `bounds`"),
-    Range::new(
+    .rule(GOAL_RULE),
+    Range::world(
         "Goal.y",
-        "m",
         Kind::Real,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
         "a goal in millimetres or garbage is no goal",
     )
-    .rule("the planner and the simulator also require it inside their scenario's `bounds`"),
-    Range::new(
+    .rule(GOAL_RULE),
+    Range::real(
         "ObstacleSnapshot.count",
         "entries",
-        Kind::Integer,
         0.0,
         MAX_OBSTACLES as f64,
         "the array holds 64",
-    ),
-    Range::new(
+    )
+    .integer(),
+    code(
         "ObstacleSnapshot.flags",
         "bits",
-        Kind::Integer,
-        0.0,
-        OBSTACLES_KNOWN_FLAGS as f64,
+        OBSTACLES_KNOWN_FLAGS,
         "unknown bits are a newer or corrupt sender",
     ),
-    Range::new(
+    Range::real(
         "ObstacleSnapshot.period_s",
         "s",
-        Kind::Real,
         0.0,
         3600.0,
         "0: static; at most 1 h",
     ),
-    Range::new(
+    Range::real(
         "ObstacleSnapshot.speed_bound_mps",
         "m/s",
-        Kind::Real,
         0.0,
         MAX_SPEED_BOUND_MPS,
         "faster than anything sharing a floor with the robot is a unit error",
     ),
-    Range::new(
-        "ObstacleSnapshot.obstacles.x",
-        "m",
-        Kind::Real,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
-        "±10 km",
-    ),
-    Range::new(
-        "ObstacleSnapshot.obstacles.y",
-        "m",
-        Kind::Real,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
-        "±10 km",
-    ),
-    Range::new(
+    Range::world("ObstacleSnapshot.obstacles.x", Kind::Real, "±10 km"),
+    Range::world("ObstacleSnapshot.obstacles.y", Kind::Real, "±10 km"),
+    Range::real(
         "ObstacleSnapshot.obstacles.r",
         "m",
-        Kind::Real,
         0.0,
         WORLD_LIMIT_M,
         "a disc has a positive radius",
     )
     .open_lo(),
-    Range::new(
+    Range::real(
         "ObstacleSnapshot.obstacles.speed",
         "m/s",
-        Kind::Real,
         0.0,
         MAX_SPEED_BOUND_MPS,
         "the norm of (vx, vy)",
     )
     .rule("at most the snapshot's `speed_bound_mps`"),
-    Range::new(
+    Range::real(
         "PlannedPath.count",
         "entries",
-        Kind::Integer,
         0.0,
         MAX_WAYPOINTS as f64,
         "the array holds 128",
     )
+    .integer()
     .rule("at least 2 when the status is followable"),
-    Range::new(
+    code(
         "PlannedPath.status",
         "code",
-        Kind::Integer,
-        0.0,
-        crate::path::PATH_EVADE as f64,
+        crate::path::PATH_EVADE,
         "OK … EVADE",
     ),
-    Range::new(
+    code(
         "PlannedPath.phase",
         "code",
-        Kind::Integer,
-        0.0,
-        crate::path::PATH_PHASE_EARLY as f64,
+        crate::path::PATH_PHASE_EARLY,
         "FINAL or EARLY",
     ),
-    Range::new(
+    code(
         "PlannedPath.reason",
         "code",
-        Kind::Integer,
-        0.0,
-        crate::path::PATH_REASON_THREATENED as f64,
+        crate::path::PATH_REASON_THREATENED,
         "NONE … THREATENED",
     ),
-    Range::new(
+    code(
         "PlannedPath.algorithm",
         "code",
-        Kind::Integer,
-        0.0,
-        crate::path::ALGORITHM_EXACT as f64,
+        crate::path::ALGORITHM_EXACT,
         "NONE … EXACT",
     ),
-    Range::new(
+    Range::real(
         "PlannedPath.cost",
         "1",
-        Kind::Real,
         0.0,
         f64::INFINITY,
         "a cost is not negative",
     ),
-    Range::new(
+    Range::real(
         "PlannedPath.length_m",
         "m",
-        Kind::Real,
         0.0,
         f64::INFINITY,
-        "a length is not negative",
+        "a length is not negative (+inf: not evaluated)",
     ),
-    Range::new(
+    Range::real(
         "PlannedPath.duration_s",
         "s",
-        Kind::Real,
         0.0,
         f64::INFINITY,
-        "a duration is not negative",
+        "a duration is not negative (+inf: not evaluated)",
     ),
-    Range::new(
+    Range::world(
         "PlannedPath.waypoints",
-        "m",
         Kind::Point,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
         "±10 km: the robot is told where to drive",
     ),
-    Range::new(
+    Range::world(
         "RobotState.odom.x/y",
-        "m",
         Kind::Real,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
         "±10 km: the planner plans from it",
     ),
-    Range::new(
-        "RobotState.truth.x/y",
-        "m",
-        Kind::Real,
-        -WORLD_LIMIT_M,
-        WORLD_LIMIT_M,
-        "±10 km",
+    Range::world("RobotState.truth.x/y", Kind::Real, "±10 km"),
+    Range::real(
+        "RobotState.odom.theta",
+        "rad",
+        -TAU,
+        TAU,
+        "one turn either way, as `start_heading`; larger is degrees or garbage",
     ),
-    Range::new(
+    Range::real(
+        "RobotState.truth.theta",
+        "rad",
+        -TAU,
+        TAU,
+        "one turn either way, as `start_heading`",
+    ),
+    Range::real(
+        "RobotState.v_mps",
+        "m/s",
+        -MAX_ROBOT_SPEED_MPS,
+        MAX_ROBOT_SPEED_MPS,
+        "10 × the paper's v_max of 0.5 m/s; more is mm/s or garbage",
+    ),
+    Range::real(
+        "RobotState.omega_radps",
+        "rad/s",
+        -MAX_ROBOT_TURN_RATE_RADPS,
+        MAX_ROBOT_TURN_RATE_RADPS,
+        "10 × the paper's w_max of 3 rad/s; more is degrees/s or garbage",
+    ),
+    Range::real(
         "RobotState.distance_m",
         "m",
-        Kind::Real,
         0.0,
         f64::INFINITY,
         "odometer: finite, not negative",
     ),
-    Range::new(
+    Range::world("RobotState.goal_x/y", Kind::Real, "±10 km, as `Goal.x`")
+        .rule("checked only when `goal_seq` is not NO_SEQ"),
+    Range::real(
+        "RobotState.min_clearance_m",
+        "m",
+        MIN_CLEARANCE_M,
+        f64::INFINITY,
+        "negative: overlap, less than a 10 km disc; +inf: no obstacle yet",
+    ),
+    code(
         "RobotState.status",
         "bits",
-        Kind::Integer,
-        0.0,
-        crate::robot_state::ROBOT_KNOWN_STATUS as f64,
+        crate::robot_state::ROBOT_KNOWN_STATUS,
         "unknown bits are a newer or corrupt sender",
     ),
 ];
+
+/// The message fields without a checked range, and why any value is acceptable.
+pub const UNRANGED_FIELDS: &[(&str, &str)] = &[
+    (
+        "*.header.seq",
+        "any 64-bit counter; repeats and regressions are dropped by the receiver's sequence check, a restart is told by the stamp",
+    ),
+    (
+        "*_seq (goal, path, obstacles, state)",
+        "any 64-bit sequence number of another topic, or NO_SEQ",
+    ),
+    (
+        "PlannedPath.obstacles_stamp_ns / state_stamp_ns",
+        "the stamp rule of `*.header.stamp_ns`",
+    ),
+    (
+        "PlannedPath.min_clearance_m",
+        "any number but NaN: −inf when the planner could not measure it",
+    ),
+    (
+        "PlannedPath.planning_ns / evals / iterations",
+        "counters for the record, not read to act",
+    ),
+    ("RobotState.collisions", "a counter, any 32-bit value"),
+    (
+        "ObstacleSnapshot.obstacles.vx/vy",
+        "ranged through their norm, `ObstacleSnapshot.obstacles.speed`",
+    ),
+];
+
+/// `[0, hi]` of a code or bit set (`unit` "code" or "bits").
+const fn code(input: &'static str, unit: &'static str, hi: u32, why: &'static str) -> Range {
+    Range::real(input, unit, 0.0, hi as f64, why).integer()
+}
 
 const fn const_format_tolerance() -> &'static str {
     // FUTURE_TOLERANCE_NS, written out (checked by a unit test).

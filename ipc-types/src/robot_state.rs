@@ -33,7 +33,11 @@
 //! `ROBOT_STOPPED_*` bits (none of them: it is following the path), plus any of the others.
 //! Other bits are
 //! rejected by [`RobotState::validate`], as are non-finite poses, velocities, goal or distance,
-//! a negative distance, a NaN clearance and a stamp in the future.
+//! a negative distance, a NaN clearance, a stamp in the future, and every value outside its
+//! documented range ([`crate::ranges::MESSAGES`]: positions within ±10 km, headings within one
+//! turn either way, `|v_mps|` ≤ [`crate::ranges::MAX_ROBOT_SPEED_MPS`], `|omega_radps|` ≤
+//! [`crate::ranges::MAX_ROBOT_TURN_RATE_RADPS`], clearance ≥
+//! [`crate::ranges::MIN_CLEARANCE_M`]).
 
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
@@ -196,22 +200,26 @@ impl Message for RobotState {
         message::finite("odom", &[self.odom.x, self.odom.y, self.odom.theta])?;
         message::finite("truth", &[self.truth.x, self.truth.y, self.truth.theta])?;
         message::finite("velocity", &[self.v_mps, self.omega_radps])?;
-        for (field, range, values) in [
-            ("odom", "RobotState.odom.x/y", [self.odom.x, self.odom.y]),
-            (
-                "truth",
-                "RobotState.truth.x/y",
-                [self.truth.x, self.truth.y],
-            ),
-        ] {
-            for (index, v) in values.into_iter().enumerate() {
-                message::ranged(field, index, v, ranges::message(range))?;
-            }
+        let ranged = [
+            ("odom", 0, self.odom.x, "RobotState.odom.x/y"),
+            ("odom", 1, self.odom.y, "RobotState.odom.x/y"),
+            ("odom", 2, self.odom.theta, "RobotState.odom.theta"),
+            ("truth", 0, self.truth.x, "RobotState.truth.x/y"),
+            ("truth", 1, self.truth.y, "RobotState.truth.x/y"),
+            ("truth", 2, self.truth.theta, "RobotState.truth.theta"),
+            ("velocity", 0, self.v_mps, "RobotState.v_mps"),
+            ("velocity", 1, self.omega_radps, "RobotState.omega_radps"),
+        ];
+        for (field, index, v, range) in ranged {
+            message::ranged(field, index, v, ranges::message(range))?;
         }
         message::finite("distance_m", &[self.distance_m])?;
         message::non_negative("distance_m", self.distance_m)?;
         if self.goal_seq != NO_SEQ {
             message::finite("goal", &[self.goal_x, self.goal_y])?;
+            for (index, v) in [self.goal_x, self.goal_y].into_iter().enumerate() {
+                message::ranged("goal", index, v, ranges::message("RobotState.goal_x/y"))?;
+            }
         }
         if self.status & !ROBOT_KNOWN_STATUS != 0 {
             return Err(MessageError::UnknownCode {
@@ -219,7 +227,13 @@ impl Message for RobotState {
                 value: self.status,
             });
         }
-        message::not_nan("min_clearance_m", self.min_clearance_m)
+        message::not_nan("min_clearance_m", self.min_clearance_m)?;
+        message::ranged(
+            "min_clearance_m",
+            0,
+            self.min_clearance_m,
+            ranges::message("RobotState.min_clearance_m"),
+        )
     }
 }
 
@@ -291,8 +305,15 @@ mod tests {
 
     #[test]
     fn validate_rejects_what_a_receiver_must_not_use() {
-        let cases: [Case; 9] = [
+        let cases: [Case; 15] = [
             (|s| s.odom.x = f64::NAN, MessageErrorKind::NonFinite),
+            // Well-formed but absurd (issue 15): mm/s, degrees, a goal in mm, garbage.
+            (|s| s.v_mps = 500.0, MessageErrorKind::OutOfRange),
+            (|s| s.omega_radps = -180.0, MessageErrorKind::OutOfRange),
+            (|s| s.odom.theta = 90.0, MessageErrorKind::OutOfRange),
+            (|s| s.truth.theta = -7.0, MessageErrorKind::OutOfRange),
+            (|s| s.goal_x = 6000.0e3, MessageErrorKind::OutOfRange),
+            (|s| s.min_clearance_m = -1e9, MessageErrorKind::OutOfRange),
             (
                 |s| s.truth.theta = f64::INFINITY,
                 MessageErrorKind::NonFinite,

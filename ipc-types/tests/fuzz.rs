@@ -3,7 +3,8 @@
 //! line naming the file), random messages with arbitrary field values (NaN, ±inf, huge counts)
 //! into every `validate` (never panics, accepts nothing a receiver would read as NaN or out
 //! of range), well-formed but out-of-range values (beyond every documented range of
-//! `ipc_types::ranges`) into the loader and `validate`, and random header streams into
+//! `ipc_types::ranges`, each robot-state field beyond its own range too) into the loader and
+//! `validate`, and random header streams into
 //! `SeqTracker`.
 //!
 //! Complements `src/scenario/tests.rs` (random strings, mutations of one valid file) and the
@@ -54,6 +55,28 @@ fn out_of_range() -> impl Strategy<Value = f64> {
         1e-12..1e-3f64,
         3600.0..1e7f64,
     ]
+}
+
+/// Well-formed numbers just or far beyond a bound of the message field `field`'s documented
+/// range (issue 15: a velocity in mm/s, a heading in degrees, a goal in millimetres).
+fn beyond(field: &'static str) -> impl Strategy<Value = f64> {
+    let r = *ranges::message(field);
+    (
+        any::<bool>(),
+        prop_oneof![1e-9..1e-3f64, 1e-3..1.0f64, 1.0..1e9f64],
+    )
+        .prop_map(move |(below, excess)| {
+            if (below || !r.hi.is_finite()) && r.lo.is_finite() {
+                r.lo - excess * r.lo.abs().max(1.0)
+            } else {
+                r.hi + excess * r.hi.abs().max(1.0)
+            }
+        })
+}
+
+/// Typical values of `field`, sometimes hostile or beyond its range.
+fn ranged(field: &'static str, typical: std::ops::Range<f64>) -> impl Strategy<Value = f64> {
+    prop_oneof![8 => typical, 1 => hostile(), 1 => beyond(field)]
 }
 
 /// Ordinary numbers, sometimes hostile or out-of-range ones.
@@ -177,14 +200,26 @@ fn path() -> impl Strategy<Value = PlannedPath> {
         })
 }
 
-fn pose() -> impl Strategy<Value = PoseWire> {
-    (number(), number(), number()).prop_map(|(x, y, theta)| PoseWire { x, y, theta })
+fn pose(theta: &'static str) -> impl Strategy<Value = PoseWire> {
+    let pi = std::f64::consts::PI;
+    (number(), number(), ranged(theta, -pi..pi)).prop_map(|(x, y, theta)| PoseWire { x, y, theta })
 }
 
 fn state() -> impl Strategy<Value = RobotState> {
     (
-        (header(), pose(), pose()),
-        (number(), number(), number(), number(), number(), number()),
+        (
+            header(),
+            pose("RobotState.odom.theta"),
+            pose("RobotState.truth.theta"),
+        ),
+        (
+            ranged("RobotState.v_mps", -1.0..1.0),
+            ranged("RobotState.omega_radps", -4.0..4.0),
+            number(),
+            ranged("RobotState.goal_x/y", -20.0..20.0),
+            ranged("RobotState.goal_x/y", -20.0..20.0),
+            ranged("RobotState.min_clearance_m", -1.0..20.0),
+        ),
         (prop_oneof![Just(NO_SEQ), any::<u64>()], any::<u64>()),
         (
             prop_oneof![3 => 0..=ROBOT_KNOWN_STATUS, 1 => any::<u32>()],
@@ -407,6 +442,17 @@ proptest! {
             prop_assert!(m.status & !ROBOT_KNOWN_STATUS == 0);
             // The goal fields are read only when there is a goal (`RobotState::goal`).
             prop_assert!(m.goal().is_none_or(|g| finite(&[g.x, g.y])));
+            // Every documented range holds (issue 15).
+            let within = |field: &str, v: f64| ranges::message(field).contains(v);
+            prop_assert!(within("RobotState.odom.theta", m.odom.theta));
+            prop_assert!(within("RobotState.truth.theta", m.truth.theta));
+            prop_assert!(within("RobotState.v_mps", m.v_mps));
+            prop_assert!(within("RobotState.omega_radps", m.omega_radps));
+            prop_assert!(within("RobotState.min_clearance_m", m.min_clearance_m));
+            let goal_ok = m.goal().is_none_or(|g| {
+                within("RobotState.goal_x/y", g.x) && within("RobotState.goal_x/y", g.y)
+            });
+            prop_assert!(goal_ok);
         }
     }
 
@@ -445,6 +491,35 @@ proptest! {
         let key = r.input.replace("[i]", "[0]");
         prop_assert_eq!(e.key(), Some(key.as_str()), "{}", e);
         prop_assert!(!e.to_string().contains('\n'));
+    }
+
+    #[test]
+    fn a_robot_state_with_one_field_beyond_its_range_is_rejected(
+        field in prop::sample::select(vec![
+            "RobotState.odom.theta",
+            "RobotState.truth.theta",
+            "RobotState.v_mps",
+            "RobotState.omega_radps",
+            "RobotState.goal_x/y",
+            "RobotState.min_clearance_m",
+        ]),
+        v in prop_oneof![beyond("RobotState.v_mps"), beyond("RobotState.odom.theta"),
+            beyond("RobotState.omega_radps"), beyond("RobotState.goal_x/y"),
+            beyond("RobotState.min_clearance_m")],
+    ) {
+        prop_assume!(v.is_finite() && !ranges::message(field).contains(v));
+        let mut m = RobotState { goal_seq: 0, ..RobotState::default() };
+        prop_assert!(m.validate(NOW).is_ok());
+        match field {
+            "RobotState.odom.theta" => m.odom.theta = v,
+            "RobotState.truth.theta" => m.truth.theta = v,
+            "RobotState.v_mps" => m.v_mps = v,
+            "RobotState.omega_radps" => m.omega_radps = v,
+            "RobotState.goal_x/y" => m.goal_y = v,
+            _ => m.min_clearance_m = v,
+        }
+        let e = m.validate(NOW).expect_err("out of range accepted");
+        prop_assert_eq!(e.kind(), ipc_types::MessageErrorKind::OutOfRange, "{}", e);
     }
 
     #[test]

@@ -281,6 +281,58 @@ fn validate_with(field: &str, v: f64) -> Option<Vec<Result<(), ipc_types::Messag
             s.truth.x = v;
             one(s.validate(NOW))
         }
+        "RobotState.odom.theta" => {
+            let mut s = state();
+            s.odom.theta = v;
+            one(s.validate(NOW))
+        }
+        "RobotState.truth.theta" => {
+            let mut s = state();
+            s.truth.theta = v;
+            one(s.validate(NOW))
+        }
+        "RobotState.v_mps" => one(RobotState {
+            v_mps: v,
+            ..state()
+        }
+        .validate(NOW)),
+        "RobotState.omega_radps" => one(RobotState {
+            omega_radps: v,
+            ..state()
+        }
+        .validate(NOW)),
+        "RobotState.goal_x/y" => {
+            let with_goal = RobotState {
+                goal_seq: 0,
+                ..state()
+            };
+            // Without a goal (`goal_seq` = NO_SEQ) the fields are not read, so not checked.
+            assert!(
+                RobotState {
+                    goal_x: v,
+                    ..state()
+                }
+                .validate(NOW)
+                .is_ok()
+            );
+            Some(vec![
+                RobotState {
+                    goal_x: v,
+                    ..with_goal
+                }
+                .validate(NOW),
+                RobotState {
+                    goal_y: v,
+                    ..with_goal
+                }
+                .validate(NOW),
+            ])
+        }
+        "RobotState.min_clearance_m" => one(RobotState {
+            min_clearance_m: v,
+            ..state()
+        }
+        .validate(NOW)),
         "RobotState.distance_m" => one(RobotState {
             distance_m: v,
             ..state()

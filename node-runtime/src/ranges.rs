@@ -442,11 +442,7 @@ pub fn markdown() -> String {
         );
     }
     out.push_str("\nFlags without a numeric range: ");
-    let unranged: Vec<String> = UNRANGED
-        .iter()
-        .map(|(f, what)| format!("`{f}` ({what})"))
-        .collect();
-    out.push_str(&unranged.join(", "));
+    out.push_str(&listed(UNRANGED));
     out.push_str(".\n\n");
     out.push_str(
         "**Scenario keys** (`ipc_types::ranges::SCENARIO`): out of range, loading fails with \
@@ -464,7 +460,19 @@ pub fn markdown() -> String {
         ipc_ranges::MESSAGES,
         "rejected, last good kept",
     ));
+    out.push_str("\nMessage fields without a range (`ipc_types::ranges::UNRANGED_FIELDS`): ");
+    out.push_str(&listed(ipc_ranges::UNRANGED_FIELDS));
+    out.push_str(".\n");
     out
+}
+
+/// `` `name` (what), `name` (what) `` of an unranged list.
+fn listed(items: &[(&str, &str)]) -> String {
+    let items: Vec<String> = items
+        .iter()
+        .map(|(f, what)| format!("`{f}` ({what})"))
+        .collect();
+    items.join(", ")
 }
 
 #[cfg(test)]
