@@ -562,6 +562,72 @@ pub fn markdown_rows(table: &[Range], what_happens: &str) -> String {
     out
 }
 
+/// A valid dynamic scenario with one obstacle: what the tests write out-of-range values into
+/// ([`scenario_with`]; `ipc-types`' range tests and the end-to-end `bad_input` tests).
+pub const SAMPLE_SCENARIO: &str = "\
+name = \"r\"
+bounds = [-10.0, 10.0]
+start = [0.0, 2.0]
+goal = [6.0, 6.0]
+start_heading = 0.0
+start_jitter = 1.0
+goal_jitter = 1.0
+
+[[obstacles]]
+x = 2.5
+y = 0.0
+r = 1.0
+
+[dynamics]
+period_s = 0.2
+radius = 2.0
+max_step = 0.1
+";
+
+/// [`SAMPLE_SCENARIO`] with the scenario key `key` (a row of [`SCENARIO`]) set to `v`: for
+/// `name` a name of `v` characters, for `obstacles` `v` obstacles, for `bounds` the bound
+/// on `v`'s side, for `start` / `goal` the x coordinate. Panics on a key it has no case for
+/// (a new row must get one).
+pub fn scenario_with(key: &str, v: f64) -> String {
+    let set = |start: &str, line: String| {
+        let old = SAMPLE_SCENARIO
+            .lines()
+            .find(|l| l.starts_with(start))
+            .unwrap_or_else(|| panic!("{start}"));
+        let text = format!("\n{SAMPLE_SCENARIO}");
+        text.replacen(&format!("\n{old}\n"), &format!("\n{line}\n"), 1)[1..].to_owned()
+    };
+    let n = |v: f64| format!("{v:?}");
+    match key {
+        "name" => set(
+            "name",
+            format!("name = {:?}", "n".repeat(v.max(0.0) as usize)),
+        ),
+        "bounds" if v < 0.0 => set("bounds", format!("bounds = [{}, 10.0]", n(v))),
+        "bounds" => set("bounds", format!("bounds = [-10.0, {}]", n(v))),
+        "start" => set("start ", format!("start = [{}, 2.0]", n(v))),
+        "goal" => set("goal ", format!("goal = [{}, 6.0]", n(v))),
+        "start_heading" | "start_jitter" | "goal_jitter" => {
+            set(&format!("{key} "), format!("{key} = {}", n(v)))
+        }
+        "obstacles" => {
+            let one = "[[obstacles]]\nx = -9.0\ny = -9.0\nr = 0.1\n";
+            let (head, dynamics) = SAMPLE_SCENARIO
+                .split_once("[dynamics]")
+                .unwrap_or((SAMPLE_SCENARIO, ""));
+            let extra = one.repeat((v.max(1.0) as usize) - 1);
+            format!("{head}{extra}[dynamics]{dynamics}")
+        }
+        "obstacles[i].x" => set("x =", format!("x = {}", n(v))),
+        "obstacles[i].y" => set("y =", format!("y = {}", n(v))),
+        "obstacles[i].r" => set("r =", format!("r = {}", n(v))),
+        "dynamics.period_s" => set("period_s", format!("period_s = {}", n(v))),
+        "dynamics.radius" => set("radius", format!("radius = {}", n(v))),
+        "dynamics.max_step" => set("max_step", format!("max_step = {}", n(v))),
+        other => panic!("no sample case for the documented scenario key `{other}`"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,73 +3,13 @@
 //! naming the key or field; the in-range neighbours are accepted. A row without a case here
 //! fails the test, so a new range cannot go unexercised.
 
-use ipc_types::ranges::{self, Kind, MESSAGES, Range, SCENARIO};
+use ipc_types::ranges::{self, Kind, MESSAGES, Range, SAMPLE_SCENARIO, SCENARIO};
 use ipc_types::{
     FUTURE_TOLERANCE_NS, Goal, Header, Message, ObstacleSnapshot, PlannedPath, Point2, RobotState,
     Scenario,
 };
 
 const NOW: u64 = 1_000_000_000_000;
-
-const BASE: &str = "\
-name = \"r\"
-bounds = [-10.0, 10.0]
-start = [0.0, 2.0]
-goal = [6.0, 6.0]
-start_heading = 0.0
-start_jitter = 1.0
-goal_jitter = 1.0
-
-[[obstacles]]
-x = 2.5
-y = 0.0
-r = 1.0
-
-[dynamics]
-period_s = 0.2
-radius = 2.0
-max_step = 0.1
-";
-
-fn set(text: &str, line_start: &str, line: &str) -> String {
-    let old = text
-        .lines()
-        .find(|l| l.starts_with(line_start))
-        .unwrap_or_else(|| panic!("{line_start}"));
-    format!("\n{text}").replacen(&format!("\n{old}\n"), &format!("\n{line}\n"), 1)[1..].to_owned()
-}
-
-/// The scenario text with `key` set to `v` (None: the row has no single-number form).
-fn scenario_with(key: &str, v: f64) -> Option<String> {
-    let n = |v: f64| format!("{v:?}");
-    Some(match key {
-        "name" => set(
-            BASE,
-            "name",
-            &format!("name = {:?}", "n".repeat(v.max(0.0) as usize)),
-        ),
-        "bounds" if v < 0.0 => set(BASE, "bounds", &format!("bounds = [{}, 10.0]", n(v))),
-        "bounds" => set(BASE, "bounds", &format!("bounds = [-10.0, {}]", n(v))),
-        "start" => set(BASE, "start", &format!("start = [{}, 2.0]", n(v))),
-        "goal" => set(BASE, "goal", &format!("goal = [{}, 6.0]", n(v))),
-        "start_heading" | "start_jitter" | "goal_jitter" => {
-            set(BASE, &format!("{key} "), &format!("{key} = {}", n(v)))
-        }
-        "obstacles" => {
-            let one = "[[obstacles]]\nx = -9.0\ny = -9.0\nr = 0.1\n";
-            let dyn_at = BASE.find("[dynamics]").expect("dynamics");
-            let extra = one.repeat(v as usize - 1);
-            format!("{}{extra}{}", &BASE[..dyn_at], &BASE[dyn_at..])
-        }
-        "obstacles[i].x" => set(BASE, "x =", &format!("x = {}", n(v))),
-        "obstacles[i].y" => set(BASE, "y =", &format!("y = {}", n(v))),
-        "obstacles[i].r" => set(BASE, "r =", &format!("r = {}", n(v))),
-        "dynamics.period_s" => set(BASE, "period_s", &format!("period_s = {}", n(v))),
-        "dynamics.radius" => set(BASE, "radius", &format!("radius = {}", n(v))),
-        "dynamics.max_step" => set(BASE, "max_step", &format!("max_step = {}", n(v))),
-        other => panic!("no scenario case for the documented key `{other}`"),
-    })
-}
 
 /// The key an error about `row` names (`obstacles[0].r` for `obstacles[i].r`).
 fn named_key(row: &Range) -> String {
@@ -78,13 +18,11 @@ fn named_key(row: &Range) -> String {
 
 #[test]
 fn every_scenario_range_is_enforced_by_the_loader() {
-    assert!(Scenario::parse(BASE, "r.toml").is_ok());
+    assert!(Scenario::parse(SAMPLE_SCENARIO, "r.toml").is_ok());
     let mut checked = 0;
     for row in SCENARIO {
         for v in row.out_of_range_samples() {
-            let Some(text) = scenario_with(row.input, v) else {
-                continue;
-            };
+            let text = ranges::scenario_with(row.input, v);
             let e = Scenario::parse(&text, "r.toml")
                 .expect_err(&format!("{} = {v} accepted", row.input));
             let msg = e.to_string();
@@ -101,7 +39,7 @@ fn every_scenario_range_is_enforced_by_the_loader() {
         ("start_heading", -std::f64::consts::TAU),
         ("name", 64.0),
     ] {
-        let text = scenario_with(key, v).expect("case");
+        let text = ranges::scenario_with(key, v);
         assert!(Scenario::parse(&text, "r.toml").is_ok(), "{key} = {v}");
     }
     assert!(checked >= SCENARIO.len(), "{checked}");
@@ -110,15 +48,15 @@ fn every_scenario_range_is_enforced_by_the_loader() {
 #[test]
 fn the_rules_next_to_the_ranges_are_enforced() {
     // issue 15: a tiny period made the feed publish 1.6 million snapshots a second.
-    let e = Scenario::parse(&scenario_with("dynamics.period_s", 1e-9).unwrap(), "r.toml")
+    let e = Scenario::parse(&ranges::scenario_with("dynamics.period_s", 1e-9), "r.toml")
         .unwrap_err()
         .to_string();
     assert!(e.contains("dynamics.period_s") && e.contains("1e-9") && e.contains("[0.001, 3600]"));
     // A step that makes the speed bound larger than a snapshot may carry.
-    let fast = set(BASE, "period_s", "period_s = 0.001");
+    let fast = SAMPLE_SCENARIO.replacen("period_s = 0.2", "period_s = 0.001", 1);
     let e = Scenario::parse(&fast, "r.toml").unwrap_err();
     assert_eq!(e.key(), Some("dynamics.max_step"), "{e}");
-    let wide = set(BASE, "start_jitter", "start_jitter = 25.0");
+    let wide = SAMPLE_SCENARIO.replacen("start_jitter = 1.0", "start_jitter = 25.0", 1);
     assert_eq!(
         Scenario::parse(&wide, "r.toml").unwrap_err().key(),
         Some("start_jitter")

@@ -9,8 +9,11 @@
 //! `REPLAN_WRITE_RANGES=1 cargo test --release -p node-runtime the_doc_table`.
 
 use core::fmt::Write as _;
+use std::path::PathBuf;
 
 use ipc_types::ranges::{self as ipc_ranges, Kind, Range, WORLD_LIMIT_M};
+
+pub mod tools;
 
 /// The daemons.
 const DAEMONS: &[&str] = &["planner-daemon", "robot-sim", "obstacle-feed"];
@@ -33,11 +36,11 @@ const fn flag(bins: &'static [&'static str], range: Range) -> Flag {
 }
 
 const fn r(input: &'static str, unit: &'static str, lo: f64, hi: f64, why: &'static str) -> Range {
-    Range::new(input, unit, Kind::Real, lo, hi, why)
+    Range::real(input, unit, lo, hi, why)
 }
 
 const fn i(input: &'static str, unit: &'static str, lo: f64, hi: f64, why: &'static str) -> Range {
-    Range::new(input, unit, Kind::Integer, lo, hi, why)
+    r(input, unit, lo, hi, why).integer()
 }
 
 /// `--start`, `--goal`.
@@ -411,12 +414,38 @@ where
     }
 }
 
-/// The value written on a command line for `v`, an out-of-range sample of `flag`.
+/// A clap value parser of a path whose length (bytes) is in `flag`'s range (a [`Kind::Text`]
+/// row): what the file must be is checked where it is opened or created.
+pub fn path(flag: &'static Flag) -> impl Fn(&str) -> Result<PathBuf, String> + Clone + Send + Sync {
+    move |s: &str| {
+        if flag.range.contains(s.len() as f64) {
+            Ok(PathBuf::from(s))
+        } else {
+            Err(flag.range.outside(&format!("'{s}' ({} bytes)", s.len())))
+        }
+    }
+}
+
+/// A clap value parser of a text whose length (characters) is in `flag`'s range.
+pub fn text(flag: &'static Flag) -> impl Fn(&str) -> Result<String, String> + Clone + Send + Sync {
+    move |s: &str| {
+        let n = s.chars().count();
+        if flag.range.contains(n as f64) {
+            Ok(s.to_owned())
+        } else {
+            Err(flag.range.outside(&format!("'{s}' ({n} characters)")))
+        }
+    }
+}
+
+/// The value written on a command line for `v`, an out-of-range sample of `flag` (a text of
+/// `v` characters for a [`Kind::Text`] row).
 pub fn sample_arg(flag: &Flag, v: f64) -> String {
     let n = ipc_ranges::num(v);
     match flag.range.kind {
         Kind::Point => format!("{n},0"),
         Kind::List => vec![n; 6].join(","),
+        Kind::Text => "p".repeat(v.max(0.0) as usize),
         _ => n,
     }
 }
@@ -429,20 +458,20 @@ pub fn markdown() -> String {
          naming the flag, the value and the range and exits 2.\n\n\
          | flag | binaries | unit | range | why | what happens |\n|---|---|---|---|---|---|\n",
     );
-    for f in FLAGS {
-        let r = &f.range;
-        let _ = writeln!(
-            out,
-            "| `{}` | {} | {} | {} | {} | exit 2 |",
-            r.input,
-            f.bins.join(", "),
-            r.unit,
-            r.describe().replace('|', "\\|"),
-            r.why
-        );
-    }
+    out.push_str(&flag_rows(FLAGS));
     out.push_str("\nFlags without a numeric range: ");
     out.push_str(&listed(UNRANGED));
+    out.push_str(".\n\n");
+    out.push_str(
+        "**Tool flags** (`node_runtime::ranges::tools::FLAGS`: launch, soak, hop, record, \
+         replay, montecarlo, worlds): out of range, the tool prints one line naming the flag, \
+         the value and the range and exits 2. A path is ranged by its length; what the file \
+         must be is its rule.\n\n\
+         | flag | binaries | unit | range | why | what happens |\n|---|---|---|---|---|---|\n",
+    );
+    out.push_str(&flag_rows(tools::FLAGS));
+    out.push_str("\nTool flags without a numeric range (beside the ones above): ");
+    out.push_str(&listed(tools::UNRANGED));
     out.push_str(".\n\n");
     out.push_str(
         "**Scenario keys** (`ipc_types::ranges::SCENARIO`): out of range, loading fails with \
@@ -463,6 +492,24 @@ pub fn markdown() -> String {
     out.push_str("\nMessage fields without a range (`ipc_types::ranges::UNRANGED_FIELDS`): ");
     out.push_str(&listed(ipc_ranges::UNRANGED_FIELDS));
     out.push_str(".\n");
+    out
+}
+
+/// Markdown rows `| flag | binaries | unit | range | why | exit 2 |` of `flags`.
+fn flag_rows(flags: &[Flag]) -> String {
+    let mut out = String::new();
+    for f in flags {
+        let r = &f.range;
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} | {} | {} | exit 2 |",
+            r.input,
+            f.bins.join(", "),
+            r.unit,
+            r.describe().replace('|', "\\|"),
+            r.why
+        );
+    }
     out
 }
 
@@ -528,7 +575,7 @@ mod tests {
 
     #[test]
     fn every_scalar_flag_rejects_its_out_of_range_samples() {
-        for f in FLAGS {
+        for f in FLAGS.iter().chain(tools::FLAGS) {
             let samples = f.range.out_of_range_samples();
             match f.range.kind {
                 Kind::Real => {
@@ -550,8 +597,41 @@ mod tests {
                     }
                     assert!(int::<u64>(f)(&ipc_ranges::num(f.range.hi)).is_ok());
                 }
+                Kind::Text => {
+                    for v in samples {
+                        let arg = sample_arg(f, v);
+                        assert!(path(f)(&arg).is_err() && text(f)(&arg).is_err());
+                    }
+                    assert!(path(f)("p").is_ok() && text(f)("p").is_ok());
+                }
                 _ => assert!(!samples.is_empty()),
             }
         }
+    }
+
+    #[test]
+    fn tool_flags_are_unique_per_tool_and_named_once() {
+        let mut seen = std::collections::BTreeSet::new();
+        for f in tools::FLAGS {
+            for b in f.bins {
+                assert!(tools::BINARIES.contains(b), "{b}");
+                assert!(seen.insert((*b, f.range.input)), "{b} {}", f.range.input);
+            }
+            assert!(!tools::UNRANGED.iter().any(|(u, _)| *u == f.range.input));
+            assert!(f.range.lo < f.range.hi && !f.range.why.is_empty(), "{f:?}");
+        }
+        // The tools' copies of a daemon's range are that range.
+        assert_eq!(
+            tools::BUDGET_MS.range.interval(),
+            BUDGET_MS.range.interval()
+        );
+        assert_eq!(tools::HORIZON_S.range, HORIZON_S.range);
+        let e = path(&tools::OUT)("").unwrap_err();
+        assert!(e.contains("''") && e.contains("[1, 4096] bytes"), "{e}");
+        let e = real(&tools::TIMEOUT_S)("0").unwrap_err();
+        assert!(e.contains('0') && e.contains("(0, 86400] s"), "{e}");
+        let e = int::<u16>(&tools::PORT)("65536").unwrap_err();
+        assert!(e.contains("65536") && e.contains("[1, 65535]"), "{e}");
+        assert_eq!(int::<u16>(&tools::PORT)("65535"), Ok(65_535));
     }
 }

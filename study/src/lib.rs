@@ -3,6 +3,7 @@
 //! pure libraries (`planner`, the `robot-sim` and `obstacle-feed` libraries) on a simulated
 //! clock.
 //!
+//! - [`cli`]: the flags `montecarlo` and `worlds` share (budgets, population size);
 //! - [`trial`]: the start/goal draw of trial `k` (SPEC §1);
 //! - [`closed_loop`]: the three daemons' pure cores on a simulated clock;
 //! - [`montecarlo`]: configuration, static and dynamic trials, the runner, records, summaries,
@@ -11,6 +12,7 @@
 //! - [`plots`]: the SVG figures (paths, convergence, box plots, mean ± std);
 //! - [`worlds`]: the random-world benchmark (issue 12).
 
+pub mod cli;
 pub mod closed_loop;
 pub mod montecarlo;
 pub mod plots;

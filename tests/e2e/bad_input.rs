@@ -9,27 +9,20 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use ipc_types::ranges::{self as key_ranges, SCENARIO};
-use node_runtime::ranges::{self, FLAGS, UNRANGED, sample_arg};
+use ipc_types::ranges::{self as key_ranges, SAMPLE_SCENARIO, SCENARIO};
+use node_runtime::ranges::{self, FLAGS, Flag, UNRANGED, sample_arg, tools as tool_ranges};
 use tools::proc::{bin, unique_name};
 
 use crate::support::{TempDir, exclusive, scenario};
 
-/// A valid static scenario the bad files are made from.
-const BASE: &str = "\
-name = \"bad\"
-bounds = [-10.0, 10.0]
-start = [0.0, 2.0]
-goal = [6.0, 6.0]
-start_heading = 0.0
-start_jitter = 1.0
-goal_jitter = 1.0
-
-[[obstacles]]
-x = 2.5
-y = 0.0
-r = 1.0
-";
+/// A valid static scenario the bad files are made from: the shared sample without its
+/// `[dynamics]` table.
+fn base() -> String {
+    let (head, _) = SAMPLE_SCENARIO
+        .split_once("[dynamics]")
+        .expect("the sample is dynamic");
+    format!("{}\n", head.trim_end())
+}
 
 /// One bad file: its name, text, and the key and value its error must name.
 struct BadFile {
@@ -40,8 +33,9 @@ struct BadFile {
 }
 
 fn replaced(from: &str, to: &str) -> String {
-    assert!(BASE.contains(from), "{from}");
-    BASE.replacen(from, to, 1)
+    let base = base();
+    assert!(base.contains(from), "{from}");
+    base.replacen(from, to, 1)
 }
 
 fn bad_files() -> Vec<BadFile> {
@@ -125,19 +119,25 @@ fn bad_files() -> Vec<BadFile> {
         ),
         case(
             "too_many_obstacles",
-            format!("{BASE}{many}"),
+            format!("{}{many}", base()),
             "obstacles",
             "65 entries",
         ),
         case(
             "tiny_period",
-            format!("{BASE}[dynamics]\nperiod_s = 1e-9\nradius = 2.0\nmax_step = 0.1\n"),
+            format!(
+                "{}[dynamics]\nperiod_s = 1e-9\nradius = 2.0\nmax_step = 0.1\n",
+                base()
+            ),
             "dynamics.period_s",
             "1e-9",
         ),
         case(
             "zero_period",
-            format!("{BASE}[dynamics]\nperiod_s = 0.0\nradius = 2.0\nmax_step = 0.1\n"),
+            format!(
+                "{}[dynamics]\nperiod_s = 0.0\nradius = 2.0\nmax_step = 0.1\n",
+                base()
+            ),
             "dynamics.period_s",
             "0",
         ),
@@ -294,6 +294,63 @@ fn out_of_range_flags_exit_2_with_one_line_naming_the_flag() {
     );
 }
 
+/// A representative few of the user tools' rows (`node_runtime::ranges::tools::FLAGS`, each
+/// parser unit-tested over every row), given to the real tools: exit 2, one line naming the
+/// flag, the value and the documented range.
+#[test]
+fn bad_input_tool_flags_exit_2_naming_flag_value_and_range() {
+    let dir = TempDir::new("e2e_toolflags");
+    let out = dir.0.join("out");
+    let out = out.to_str().expect("utf-8 path");
+    let cases: &[(&str, &Flag, &str, &[&str])] = &[
+        ("launch", &tool_ranges::TIMEOUT_S, "1e9", &[]),
+        ("launch", &tool_ranges::PORT, "0", &["--split"]),
+        ("soak", &tool_ranges::SOAK_DURATION_S, "0", &[]),
+        ("soak", &tool_ranges::MIN_PLANNED_PCT, "150", &[]),
+        ("hop", &tool_ranges::RATE_HZ, "1e6", &[]),
+        ("hop", &tool_ranges::PIN, "0,5000", &[]),
+        (
+            "record",
+            &tool_ranges::RECORD_OUT,
+            "",
+            &["--namespace", "x"],
+        ),
+        ("replay", &tool_ranges::SPEED, "1000", &["x.mcap"]),
+        ("montecarlo", &tool_ranges::TRIALS, "0", &["--out", out]),
+        (
+            "montecarlo",
+            &tool_ranges::STUDY_BUDGET_MS,
+            "0.0001",
+            &["--out", out],
+        ),
+        ("worlds", &tool_ranges::DISCS, "20-8", &[]),
+        ("worlds", &tool_ranges::AGENTS, "100000000", &[]),
+    ];
+    for (name, flag, value, extra) in cases {
+        let mut args = extra.to_vec();
+        args.extend([flag.range.input, value]);
+        let what = format!("{name} {} {value:?}", flag.range.input);
+        let line = one_line(&what, &run(name, &args), 2);
+        assert!(
+            line.starts_with(&format!("{name}: error: ")),
+            "{what}: {line}"
+        );
+        for needle in [
+            flag.range.input,
+            &format!("'{value}'"),
+            &flag.range.interval(),
+        ] {
+            assert!(line.contains(needle), "{what}: {needle:?} not in {line:?}");
+        }
+    }
+    assert!(!Path::new(out).exists(), "montecarlo wrote output");
+    println!(
+        "FIGURE tool flag rows: {} cases of {} rows, each exit 2 and one line",
+        cases.len(),
+        tool_ranges::FLAGS.len()
+    );
+}
+
 /// The binary's arguments for a flag sample: the scenario (the dynamic one where the flag
 /// needs motion), a private namespace for the daemons, and the flag.
 fn flag_args<'a>(name: &str, flag: &'a str, value: &'a str, ns: &'a str) -> Vec<String> {
@@ -354,7 +411,7 @@ fn bad_input_every_flag_range_row_exits_2_naming_flag_and_value() {
 
 #[test]
 fn bad_input_every_flag_in_help_has_a_documented_range() {
-    for name in ranges::BINARIES {
+    for name in ranges::BINARIES.iter().chain(tool_ranges::BINARIES) {
         let out = Command::new(bin(name))
             .arg("--help")
             .output()
@@ -373,51 +430,17 @@ fn bad_input_every_flag_in_help_has_a_documented_range() {
         for flag in flags {
             let ranged = FLAGS
                 .iter()
+                .chain(tool_ranges::FLAGS)
                 .any(|f| f.range.input == flag && f.bins.contains(name));
-            let unranged = UNRANGED.iter().any(|(u, _)| *u == flag);
+            let unranged = UNRANGED
+                .iter()
+                .chain(tool_ranges::UNRANGED)
+                .any(|(u, _)| *u == flag);
             assert!(
                 ranged || unranged,
-                "{name} {flag}: no row in node_runtime::ranges (FLAGS or UNRANGED)"
+                "{name} {flag}: no row in node_runtime::ranges (FLAGS, tools::FLAGS or an UNRANGED)"
             );
         }
-    }
-}
-
-/// A scenario file with `key` set to `v`, made from [`BASE`] (with dynamics).
-fn scenario_with(key: &str, v: f64) -> String {
-    let base = format!("{BASE}[dynamics]\nperiod_s = 0.2\nradius = 2.0\nmax_step = 0.1\n");
-    let n = |v: f64| format!("{v:?}");
-    let set = |start: &str, line: String| {
-        let old = base
-            .lines()
-            .find(|l| l.starts_with(start))
-            .unwrap_or_else(|| panic!("{start}"));
-        format!("\n{base}").replacen(&format!("\n{old}\n"), &format!("\n{line}\n"), 1)[1..]
-            .to_owned()
-    };
-    match key {
-        "name" => set(
-            "name",
-            format!("name = {:?}", "n".repeat(v.max(0.0) as usize)),
-        ),
-        "bounds" if v < 0.0 => set("bounds", format!("bounds = [{}, 10.0]", n(v))),
-        "bounds" => set("bounds", format!("bounds = [-10.0, {}]", n(v))),
-        "start" => set("start ", format!("start = [{}, 2.0]", n(v))),
-        "goal" => set("goal ", format!("goal = [{}, 6.0]", n(v))),
-        "start_heading" | "start_jitter" | "goal_jitter" => {
-            set(&format!("{key} "), format!("{key} = {}", n(v)))
-        }
-        "obstacles" => {
-            let one = "[[obstacles]]\nx = -9.0\ny = -9.0\nr = 0.1\n";
-            format!("{base}{}", one.repeat(v as usize - 1))
-        }
-        "obstacles[i].x" => set("x =", format!("x = {}", n(v))),
-        "obstacles[i].y" => set("y =", format!("y = {}", n(v))),
-        "obstacles[i].r" => set("r =", format!("r = {}", n(v))),
-        "dynamics.period_s" => set("period_s", format!("period_s = {}", n(v))),
-        "dynamics.radius" => set("radius", format!("radius = {}", n(v))),
-        "dynamics.max_step" => set("max_step", format!("max_step = {}", n(v))),
-        other => panic!("no e2e case for the documented scenario key `{other}`"),
     }
 }
 
@@ -432,7 +455,7 @@ fn bad_input_every_scenario_range_row_exits_2_in_every_daemon_and_plan() {
         assert!(!samples.is_empty(), "{}", row.input);
         for (k, v) in samples.into_iter().enumerate() {
             let name = format!("{}_{k}.toml", row.input.replace(['[', ']', '.'], "_"));
-            let path = dir.write(&name, &scenario_with(row.input, v));
+            let path = dir.write(&name, &key_ranges::scenario_with(row.input, v));
             let file = path.to_str().expect("utf-8 path");
             let key = format!("`{}`", row.input.replace("[i]", "[0]"));
             for bin_name in ranges::BINARIES {

@@ -257,6 +257,30 @@ impl Drop for Proc {
     }
 }
 
+/// A clap value parser of `hop --pin CPU_A,CPU_B`: two CPUs, each in the documented range
+/// (`node_runtime::ranges::tools::PIN`) and below this machine's CPU count.
+pub fn cpu_pair(s: &str) -> Result<[usize; 2], String> {
+    let range = &node_runtime::ranges::tools::PIN.range;
+    let cpus = std::thread::available_parallelism().map_or(1, usize::from);
+    let bad = || {
+        format!(
+            "{} (this machine has CPUs 0..={})",
+            range.outside(&format!("'{s}'")),
+            cpus - 1
+        )
+    };
+    let cpu = |p: &str| {
+        p.trim()
+            .parse::<usize>()
+            .ok()
+            .filter(|&c| range.contains(c as f64) && c < cpus)
+    };
+    match s.split_once(',').map(|(a, b)| (cpu(a), cpu(b))) {
+        Some((Some(a), Some(b))) => Ok([a, b]),
+        _ => Err(bad()),
+    }
+}
+
 /// Pins the calling thread to `cpu` (`sched_setaffinity`, like `taskset -c`). Threads and
 /// processes it starts afterwards inherit the affinity. Async-signal-safe (two raw syscalls,
 /// no allocation), so [`pin_child`] runs it between fork and exec.
@@ -364,4 +388,22 @@ fn clock_ticks_per_second() -> f64 {
     // SAFETY: sysconf(3) only reads a configuration value.
     let ticks = unsafe { libc::sysconf(libc::_SC_CLK_TCK) };
     if ticks > 0 { ticks as f64 } else { 100.0 }
+}
+
+#[cfg(test)]
+mod cpu_pair_tests {
+    use super::cpu_pair;
+
+    #[test]
+    fn a_cpu_pair_is_two_cpus_of_this_machine_in_range() {
+        assert_eq!(cpu_pair("0,0"), Ok([0, 0]));
+        assert_eq!(cpu_pair(" 0 , 0 "), Ok([0, 0]));
+        for bad in ["0", "0,1,2", "a,0", "-1,0", "0,5000", ""] {
+            let e = cpu_pair(bad).unwrap_err();
+            assert!(
+                e.contains(&format!("'{bad}'")) && e.contains("[0, 1023]"),
+                "{e}"
+            );
+        }
+    }
 }

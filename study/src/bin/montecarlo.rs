@@ -12,14 +12,15 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use ipc_types::scenario::Scenario;
-use node_runtime::cli::range_parser;
+use node_runtime::ranges::{int, path, real, tools as range};
 use planner::optim::Budget;
 use planner::replan::ReplanConfig;
+use study::cli::{BudgetArgs, time_budget};
 use study::montecarlo::{
     Contender, DEFAULT_REPLAN_EVALS, DEFAULT_STATIC_EVALS, DynamicParams, Mode, ModeRun,
     StudyConfig, run_study, write_outputs,
@@ -30,10 +31,10 @@ use study::montecarlo::{
 #[command(version, about)]
 struct Args {
     /// Scenario file; without it, the default study on both paper scenarios.
-    #[arg(long)]
+    #[arg(long, value_parser = path(&range::SCENARIO))]
     scenario: Option<PathBuf>,
     /// Trials per mode (trial k: SPEC §1 start/goal draw k, seed k).
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = 50, value_parser = int::<usize>(&range::TRIALS))]
     trials: usize,
     /// Comma-separated: hybrid,hho,avoa,woa,gwo,sca,refined.
     #[arg(
@@ -42,92 +43,77 @@ struct Args {
         default_value = "hybrid,hho,avoa,woa,gwo,sca,refined"
     )]
     algorithms: Vec<Contender>,
-    /// Wall-time budget per plan and per replan (ms); NOT reproducible. 10000 = the paper.
-    #[arg(long, group = "budget", allow_hyphen_values = true)]
-    budget_ms: Option<f64>,
-    /// Evaluation budget per plan and per replan (default: 100000 static, 10000 dynamic).
-    #[arg(long, group = "budget")]
-    max_evals: Option<u64>,
+    /// The budget per plan and per replan, and the population size.
+    #[command(flatten)]
+    budget: BudgetArgs,
     /// Wall-time budget per dynamic replan (ms), overriding --budget-ms / --max-evals there.
-    #[arg(long, group = "replan", allow_hyphen_values = true)]
+    #[arg(long, group = "replan", value_parser = real(&range::REPLAN_BUDGET_MS), allow_hyphen_values = true)]
     replan_budget_ms: Option<f64>,
     /// Evaluation budget per dynamic replan, overriding --budget-ms / --max-evals there.
-    #[arg(long, group = "replan")]
+    #[arg(long, group = "replan", value_parser = int::<u64>(&range::REPLAN_MAX_EVALS))]
     replan_max_evals: Option<u64>,
-    /// Population size N.
-    #[arg(long, default_value_t = 100)]
-    agents: usize,
     /// static or dynamic (default: dynamic if the scenario has [dynamics]; both without --scenario).
     #[arg(long)]
     mode: Option<Mode>,
     /// Parallel work items (default: the available cores).
-    #[arg(long)]
+    #[arg(long, value_parser = int::<usize>(&range::JOBS))]
     jobs: Option<usize>,
     /// Output directory.
-    #[arg(long)]
+    #[arg(long, value_parser = path(&range::OUT))]
     out: PathBuf,
     /// Obstacle inflation of static plans (m); 0 = the paper's point robot.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = real(&range::STATIC_CLEARANCE), allow_hyphen_values = true)]
     static_clearance: f64,
     /// Dynamic: radius of the robot disc judged for collisions (m).
-    #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.2, value_parser = real(&range::ROBOT_RADIUS), allow_hyphen_values = true)]
     robot_radius: f64,
     /// Dynamic: obstacle inflation used by the planner (m).
-    #[arg(long, default_value_t = 0.3, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.3, value_parser = real(&range::CLEARANCE), allow_hyphen_values = true)]
     clearance: f64,
     /// Dynamic: simulated time limit per trial (s).
-    #[arg(long, default_value_t = 60.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 60.0, value_parser = real(&range::TIME_LIMIT_S), allow_hyphen_values = true)]
     time_limit_s: f64,
     /// Dynamic: simulation step (s).
-    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.02, value_parser = real(&range::DT), allow_hyphen_values = true)]
     dt: f64,
     /// Dynamic: replanning period (s); default the scenario's dynamics.period_s.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_parser = real(&range::REPLAN_PERIOD_S), allow_hyphen_values = true)]
     replan_period_s: Option<f64>,
     /// Dynamic: start every replan from a fresh uniform population (no warm start).
     #[arg(long)]
     cold_replans: bool,
     /// Dynamic: time from a snapshot to the publication of its path (ms), the daemon's
     /// budget [default: 50].
-    #[arg(long, value_parser = range_parser(0.0, 10_000.0), allow_hyphen_values = true)]
+    #[arg(long, value_parser = real(&range::LATENCY_MS), allow_hyphen_values = true)]
     latency_ms: Option<f64>,
     /// Dynamic: the daemon's time-aware horizon (s, 0 = off) [default: the daemon's].
-    #[arg(long, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    #[arg(long, value_parser = real(&range::HORIZON_S), allow_hyphen_values = true)]
     horizon_s: Option<f64>,
     /// Dynamic: the daemon's motion margin (periods, 0 = off) [default: the daemon's].
-    #[arg(long, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    #[arg(long, value_parser = real(&range::MOTION_PERIODS), allow_hyphen_values = true)]
     motion_periods: Option<f64>,
     /// Dynamic: the daemon's evasion horizon (s, 0 = never evade) [default: the daemon's].
-    #[arg(long, value_parser = range_parser(0.0, 10.0), allow_hyphen_values = true)]
+    #[arg(long, value_parser = real(&range::EVADE_HORIZON_S), allow_hyphen_values = true)]
     evade_horizon_s: Option<f64>,
     /// Dynamic: the daemon's early paths (evaluations, 0 = none) [default: the daemon's].
-    #[arg(long)]
+    #[arg(long, value_parser = int::<u64>(&range::EARLY_EVALS))]
     early_evals: Option<u64>,
     /// Dynamic: the daemon's look-ahead along directed obstacles' tracks (s, 0 = off)
     /// [default: the daemon's].
-    #[arg(long, value_parser = range_parser(0.0, 20.0), allow_hyphen_values = true)]
+    #[arg(long, value_parser = real(&range::LOOKAHEAD_S), allow_hyphen_values = true)]
     lookahead_s: Option<f64>,
     /// Dynamic: the daemon's standoff margin (m) [default: the daemon's].
-    #[arg(long, value_parser = range_parser(0.0, 5.0), allow_hyphen_values = true)]
+    #[arg(long, value_parser = real(&range::STANDOFF_MARGIN_M), allow_hyphen_values = true)]
     standoff_margin_m: Option<f64>,
     /// The trial drawn in the path and convergence figures.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = int::<usize>(&range::FIGURE_TRIAL))]
     figure_trial: usize,
 }
 
 fn main() -> ExitCode {
     let args = match Args::try_parse() {
         Ok(a) => a,
-        Err(e) if !e.use_stderr() => {
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            let text = e.to_string();
-            let line = text.lines().next().unwrap_or("bad arguments");
-            eprintln!("montecarlo: {}", line.trim_start_matches("error: "));
-            return ExitCode::from(2);
-        }
+        Err(e) => return node_runtime::cli::flag_error("montecarlo", &e),
     };
     let cfg = match config(&args) {
         Ok(c) => c,
@@ -157,31 +143,12 @@ fn default_scenario(file: &str) -> PathBuf {
         .join(file)
 }
 
-fn budget_ms(ms: f64, flag: &str) -> Result<Budget, String> {
-    if ms.is_finite() && ms > 0.0 {
-        Ok(Budget::Time(Duration::from_secs_f64(ms / 1e3)))
-    } else {
-        Err(format!("{flag} must be > 0, got {ms}"))
-    }
-}
-
-fn evals(n: u64, flag: &str) -> Result<Budget, String> {
-    if n > 0 {
-        Ok(Budget::Evaluations(n))
-    } else {
-        Err(format!("{flag} must be at least 1"))
-    }
-}
-
 fn config(a: &Args) -> Result<StudyConfig, String> {
-    let common = match (a.budget_ms, a.max_evals) {
-        (Some(ms), _) => Some(budget_ms(ms, "--budget-ms")?),
-        (_, Some(n)) => Some(evals(n, "--max-evals")?),
-        _ => None,
-    };
+    // The parsers keep every budget in its documented range (> 0).
+    let common = a.budget.one()?;
     let replan = match (a.replan_budget_ms, a.replan_max_evals) {
-        (Some(ms), _) => Some(budget_ms(ms, "--replan-budget-ms")?),
-        (_, Some(n)) => Some(evals(n, "--replan-max-evals")?),
+        (Some(ms), _) => Some(time_budget(ms)),
+        (_, Some(n)) => Some(Budget::Evaluations(n)),
         _ => None,
     };
     let budget = |mode: Mode| match mode {
@@ -230,7 +197,7 @@ fn config(a: &Args) -> Result<StudyConfig, String> {
         runs,
         trials: a.trials,
         contenders: a.algorithms.clone(),
-        agents: a.agents,
+        agents: a.budget.agents,
         static_clearance: a.static_clearance,
         dynamic: DynamicParams {
             robot_radius: a.robot_radius,

@@ -16,8 +16,10 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::Parser;
+use node_runtime::ranges::{int, path, text, tools as range};
 use planner::optim::Budget;
 use planner::worlds::WorldSpec;
+use study::cli::{BudgetArgs, parse_discs, parse_radius};
 use study::worlds::{
     BenchVariant, SeedSet, WorldRecord, run_world, summarise, table_md, to_csv, worlds,
 };
@@ -30,10 +32,10 @@ struct Args {
     #[arg(long, default_value = "holdout")]
     set: SeedSet,
     /// Number of worlds N.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = int::<usize>(&range::WORLDS))]
     worlds: usize,
     /// Disc count range, LO-HI.
-    #[arg(long, default_value = "8-20", value_parser = parse_range)]
+    #[arg(long, default_value = "8-20", value_parser = parse_discs)]
     discs: [usize; 2],
     /// Disc radius range (m), LO-HI.
     #[arg(long, default_value = "0.4-1.4", value_parser = parse_radius)]
@@ -44,68 +46,30 @@ struct Args {
     /// Comma-separated settings: paper, refined, refined-hN.
     #[arg(long, value_delimiter = ',', default_value = "paper,refined")]
     variants: Vec<BenchVariant>,
-    /// Comma-separated wall-time budgets (ms).
-    #[arg(long, value_delimiter = ',', group = "budget", value_parser = parse_ms)]
-    budgets_ms: Vec<f64>,
-    /// Comma-separated evaluation budgets (reproducible).
-    #[arg(long, value_delimiter = ',', group = "budget", value_parser = parse_evals)]
-    max_evals: Vec<u64>,
-    /// Population size N.
-    #[arg(long, default_value_t = 100)]
-    agents: usize,
+    /// The budgets (default: 20 ms) and the population size.
+    #[command(flatten)]
+    budget: BudgetArgs,
     /// Write NAME.csv (one line per answer) and NAME.md (the table) into this directory.
-    #[arg(long)]
+    #[arg(long, value_parser = path(&range::OUT))]
     out: Option<PathBuf>,
     /// File stem of the outputs [default: worlds-SET-DISCS].
-    #[arg(long)]
+    #[arg(long, value_parser = stem)]
     name: Option<String>,
 }
 
-fn parse_range(s: &str) -> Result<[usize; 2], String> {
-    let bad = || format!("'{s}' is not LO-HI with integers 0 <= LO <= HI <= 256");
-    let (a, b) = s.split_once('-').ok_or_else(bad)?;
-    match (a.trim().parse::<usize>(), b.trim().parse::<usize>()) {
-        (Ok(a), Ok(b)) if a <= b && b <= 256 => Ok([a, b]),
-        _ => Err(bad()),
+/// `--name`: a file stem in range, without a `/`.
+fn stem(s: &str) -> Result<String, String> {
+    let name = text(&range::NAME)(s)?;
+    if name.contains('/') {
+        return Err(range::NAME.range.outside(&format!("'{s}' (a `/`)")));
     }
-}
-
-fn parse_radius(s: &str) -> Result<[f64; 2], String> {
-    let bad = || format!("'{s}' is not LO-HI with metres 0 < LO <= HI");
-    let (a, b) = s.split_once('-').ok_or_else(bad)?;
-    match (a.trim().parse::<f64>(), b.trim().parse::<f64>()) {
-        (Ok(a), Ok(b)) if a > 0.0 && a <= b && b.is_finite() => Ok([a, b]),
-        _ => Err(bad()),
-    }
-}
-
-fn parse_ms(s: &str) -> Result<f64, String> {
-    match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 && v <= 60_000.0 => Ok(v),
-        _ => Err(format!("'{s}' is not a number of ms in (0, 60000]")),
-    }
-}
-
-fn parse_evals(s: &str) -> Result<u64, String> {
-    match s.trim().parse::<u64>() {
-        Ok(v) if v > 0 => Ok(v),
-        _ => Err(format!("'{s}' is not an integer >= 1")),
-    }
+    Ok(name)
 }
 
 fn main() -> ExitCode {
     let args = match Args::try_parse() {
         Ok(a) => a,
-        Err(e) if !e.use_stderr() => {
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            let text = e.to_string();
-            let line = text.lines().next().unwrap_or("bad arguments");
-            eprintln!("worlds: {}", line.trim_start_matches("error: "));
-            return ExitCode::from(2);
-        }
+        Err(e) => return node_runtime::cli::flag_error("worlds", &e),
     };
     let spec = WorldSpec {
         discs: args.discs,
@@ -117,16 +81,7 @@ fn main() -> ExitCode {
         eprintln!("worlds: --discs/--radius: {e}");
         return ExitCode::from(2);
     }
-    if args.agents < 4 {
-        eprintln!("worlds: --agents must be at least 4, got {}", args.agents);
-        return ExitCode::from(2);
-    }
-    let mut budgets: Vec<Budget> = args
-        .budgets_ms
-        .iter()
-        .map(|ms| Budget::Time(Duration::from_secs_f64(ms / 1e3)))
-        .collect();
-    budgets.extend(args.max_evals.iter().map(|&n| Budget::Evaluations(n)));
+    let mut budgets = args.budget.budgets();
     if budgets.is_empty() {
         budgets.push(Budget::Time(Duration::from_millis(20)));
     }
@@ -145,7 +100,7 @@ fn run(args: &Args, spec: &WorldSpec, budgets: &[Budget]) -> Result<(), String> 
     for &variant in &args.variants {
         for &budget in budgets {
             for w in &ws {
-                let r = run_world(w, spec, variant, budget, args.agents)
+                let r = run_world(w, spec, variant, budget, args.budget.agents)
                     .map_err(|e| format!("world {}: {e}", w.seed))?;
                 records.push(r);
             }
@@ -161,7 +116,7 @@ fn run(args: &Args, spec: &WorldSpec, budgets: &[Budget]) -> Result<(), String> 
         spec.radius[0],
         spec.radius[1],
         if spec.overlap { "on" } else { "off" },
-        args.agents
+        args.budget.agents
     );
     let table = table_md(&rows);
     print!("{header}{table}");

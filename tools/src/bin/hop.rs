@@ -16,7 +16,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::Parser;
-use clap::error::ErrorKind;
+use node_runtime::ranges::{int, real, tools as range};
 use tools::hop::{self, HopConfig, MessageKind, WaitMode};
 
 /// Measure one IPC hop (publish → receive) alone, over the daemons' transport.
@@ -29,20 +29,20 @@ struct Args {
     /// How both processes wait: WaitSet sleep (the daemons' way), busy spin, or both in turn.
     #[arg(long, value_enum, default_value_t = Wait::Both)]
     wait: Wait,
-    /// Pings per second (> 0, at most 100000).
-    #[arg(long, default_value_t = 100.0, value_parser = rate)]
+    /// Pings per second.
+    #[arg(long, default_value_t = 100.0, value_parser = real(&range::RATE_HZ))]
     rate_hz: f64,
-    /// Measured pings per wait mode (> 0).
-    #[arg(long, default_value_t = 5000, value_parser = clap::value_parser!(u64).range(1..))]
+    /// Measured pings per wait mode.
+    #[arg(long, default_value_t = 5000, value_parser = int::<u64>(&range::COUNT))]
     count: u64,
     /// Unmeasured pings before them.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = int::<u64>(&range::WARMUP))]
     warmup: u64,
     /// Pin the main process to CPU_A and the echo to CPU_B.
-    #[arg(long, value_name = "CPU_A,CPU_B", value_parser = cpu_pair)]
+    #[arg(long, value_name = "CPU_A,CPU_B", value_parser = tools::proc::cpu_pair)]
     pin: Option<[usize; 2]>,
-    /// A ping whose pong takes longer than this is counted lost (ms, > 0).
-    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
+    /// A ping whose pong takes longer than this is counted lost (ms).
+    #[arg(long, default_value_t = 1000, value_parser = int::<u64>(&range::TIMEOUT_MS))]
     timeout_ms: u64,
     /// Also measure each wait mode across two bridges (Zenoh over loopback TCP).
     #[arg(long)]
@@ -66,38 +66,10 @@ enum Wait {
     Both,
 }
 
-fn rate(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 && v <= 100_000.0 => Ok(v),
-        _ => Err(format!("'{s}' is not a rate in (0, 100000] Hz")),
-    }
-}
-
-fn cpu_pair(s: &str) -> Result<[usize; 2], String> {
-    let cpus = std::thread::available_parallelism().map_or(1, usize::from);
-    let parse = |p: &str| p.trim().parse::<usize>().ok().filter(|&c| c < cpus);
-    match s.split_once(',').map(|(a, b)| (parse(a), parse(b))) {
-        Some((Some(a), Some(b))) => Ok([a, b]),
-        _ => Err(format!(
-            "'{s}' is not CPU_A,CPU_B with CPUs in 0..={}",
-            cpus - 1
-        )),
-    }
-}
-
 fn main() -> ExitCode {
     let args = match Args::try_parse() {
         Ok(a) => a,
-        Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            let msg = e.to_string();
-            let first = msg.lines().next().unwrap_or("bad arguments");
-            eprintln!("hop: {}", first.trim_start_matches("error: ").trim());
-            return ExitCode::from(2);
-        }
+        Err(e) => return node_runtime::cli::flag_error("hop", &e),
     };
     if let Some(echo) = &args.echo {
         let wait = match args.wait {

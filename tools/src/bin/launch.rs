@@ -20,6 +20,8 @@ use std::time::Duration;
 
 use clap::Parser;
 use ipc_types::scenario::Scenario;
+use node_runtime::cli::{parse_namespace, parse_prefix};
+use node_runtime::ranges::{int, path, real, tools as range};
 use tools::launch::{default_scenario, print_human, run};
 use tools::proc::{refresh_daemons, refresh_daemons_and_bridge, unique_name};
 use tools::system::{Split, SystemConfig};
@@ -29,22 +31,22 @@ use tools::system::{Split, SystemConfig};
 #[command(version, about)]
 struct Args {
     /// Scenario file (default: scenarios/paper-dynamic.toml).
-    #[arg(long)]
+    #[arg(long, value_parser = path(&range::SCENARIO))]
     scenario: Option<PathBuf>,
-    /// Planner time budget per replan (ms, > 0).
-    #[arg(long, default_value_t = 50.0, value_parser = positive, allow_hyphen_values = true)]
+    /// Planner time budget per replan (ms).
+    #[arg(long, default_value_t = 50.0, value_parser = real(&range::BUDGET_MS), allow_hyphen_values = true)]
     budget_ms: f64,
     /// Seed of the obstacle motion and of the planner.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Give up after this many seconds (> 0).
-    #[arg(long, default_value_t = 120.0, value_parser = positive, allow_hyphen_values = true)]
+    /// Give up after this many seconds.
+    #[arg(long, default_value_t = 120.0, value_parser = real(&range::TIMEOUT_S), allow_hyphen_values = true)]
     timeout_s: f64,
     /// Service namespace (default: the scenario's name).
-    #[arg(long)]
+    #[arg(long, value_parser = parse_namespace)]
     namespace: Option<String>,
     /// iceoryx2 prefix (domain); default: $REPLAN_IOX2_PREFIX or iceoryx2's own.
-    #[arg(long)]
+    #[arg(long, value_parser = parse_prefix)]
     iox_prefix: Option<String>,
     /// Echo the daemons' logs.
     #[arg(long)]
@@ -53,17 +55,17 @@ struct Args {
     #[arg(long)]
     json: bool,
     /// Record every topic of the run into this MCAP file.
-    #[arg(long)]
+    #[arg(long, value_parser = path(&range::RECORD))]
     record: Option<PathBuf>,
     /// Draw the run (trajectory, obstacles, paths, timeline) into this SVG file.
-    #[arg(long)]
+    #[arg(long, value_parser = path(&range::SVG))]
     svg: Option<PathBuf>,
     /// Two iceoryx2 domains joined by two bridges over Zenoh on loopback (feed + planner in
     /// one, the simulator in the other).
     #[arg(long)]
     split: bool,
     /// The loopback TCP port of the Zenoh link of --split.
-    #[arg(long, default_value_t = 7447, requires = "split", value_parser = clap::value_parser!(u16).range(1..))]
+    #[arg(long, default_value_t = 7447, requires = "split", value_parser = int::<u16>(&range::PORT))]
     port: u16,
 }
 
@@ -72,13 +74,6 @@ fn draw(file: &std::path::Path, svg: &std::path::Path, scenario: &str) -> anyhow
     let rec = tools::record::file::open(file)?;
     let title = format!("{scenario} (launch, namespace {})", rec.meta.namespace);
     tools::look::draw(&rec, svg, &title)
-}
-
-fn positive(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        _ => Err(format!("'{s}' is not a number > 0")),
-    }
 }
 
 fn main() -> ExitCode {

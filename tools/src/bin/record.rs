@@ -13,7 +13,8 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use clap::Parser;
-use node_runtime::cli::{parse_namespace, parse_prefix, range_parser};
+use node_runtime::cli::{parse_namespace, parse_prefix};
+use node_runtime::ranges::{path, real, tools as range};
 use tools::record::{RecordConfig, record};
 
 /// Record every topic of a namespace (obstacles, robot_state, path, goal) to MCAP.
@@ -27,10 +28,10 @@ struct Args {
     #[arg(long, value_parser = parse_prefix)]
     iox_prefix: Option<String>,
     /// The MCAP file to write (created or truncated).
-    #[arg(long)]
+    #[arg(long, value_parser = path(&range::RECORD_OUT))]
     out: PathBuf,
-    /// Stop after this many seconds (> 0; default: until SIGINT/SIGTERM).
-    #[arg(long, value_parser = range_parser(1e-3, 1e7))]
+    /// Stop after this many seconds (default: until SIGINT/SIGTERM).
+    #[arg(long, value_parser = real(&range::RECORD_DURATION_S))]
     duration_s: Option<f64>,
     /// Print the result as one JSON object.
     #[arg(long)]

@@ -15,7 +15,8 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::Parser;
-use node_runtime::cli::{parse_namespace, parse_prefix, range_parser};
+use node_runtime::cli::{parse_namespace, parse_prefix};
+use node_runtime::ranges::{path, real, tools as range};
 use tools::record::file::open;
 use tools::replay::{ReplayConfig, run};
 
@@ -24,6 +25,7 @@ use tools::replay::{ReplayConfig, run};
 #[command(name = "replay", version)]
 struct Args {
     /// The recording (MCAP, written by record, launch --record or soak --record).
+    #[arg(value_parser = path(&range::FILE))]
     file: PathBuf,
     /// Publish into this namespace (the file's own, unless --any-namespace).
     #[arg(long, value_parser = parse_namespace, required_unless_present = "svg")]
@@ -31,11 +33,11 @@ struct Args {
     /// iceoryx2 prefix (domain); default: $REPLAN_IOX2_PREFIX or iceoryx2's own.
     #[arg(long, value_parser = parse_prefix)]
     iox_prefix: Option<String>,
-    /// Time factor: 2 replays twice as fast (0.1 ..= 100).
-    #[arg(long, default_value_t = 1.0, value_parser = range_parser(0.1, 100.0))]
+    /// Time factor: 2 replays twice as fast.
+    #[arg(long, default_value_t = 1.0, value_parser = real(&range::SPEED))]
     speed: f64,
     /// After the recording, keep publishing its last snapshot for this many seconds.
-    #[arg(long, default_value_t = 0.0, value_parser = range_parser(0.0, 86_400.0))]
+    #[arg(long, default_value_t = 0.0, value_parser = real(&range::HOLD_S))]
     hold_s: f64,
     /// Publish into --namespace even though the file was recorded in another one.
     #[arg(long)]
@@ -44,10 +46,10 @@ struct Args {
     #[arg(long)]
     compare: bool,
     /// With --compare: wait this long after the last message for the last paths (s).
-    #[arg(long, default_value_t = 1.0, value_parser = range_parser(0.0, 60.0))]
+    #[arg(long, default_value_t = 1.0, value_parser = real(&range::TAIL_S))]
     tail_s: f64,
     /// Draw the recorded run into this SVG file instead of replaying it.
-    #[arg(long, conflicts_with_all = ["namespace", "compare", "hold_s", "any_namespace"])]
+    #[arg(long, value_parser = path(&range::SVG), conflicts_with_all = ["namespace", "compare", "hold_s", "any_namespace"])]
     svg: Option<PathBuf>,
     /// Print one JSON object (stats, and with --compare the summary and cycles).
     #[arg(long)]

@@ -21,6 +21,8 @@ use std::time::Duration;
 use clap::Parser;
 use ipc_types::MAX_OBSTACLES;
 use ipc_types::scenario::Scenario;
+use node_runtime::cli::{parse_namespace, parse_prefix};
+use node_runtime::ranges::{int, path, real, tools as range};
 use tools::launch::default_scenario;
 use tools::proc::{refresh_daemons, unique_name};
 use tools::soak::{SoakConfig, Thresholds, report::table, run, write_outputs};
@@ -31,103 +33,82 @@ use tools::system::SystemConfig;
 #[command(name = "soak", version)]
 struct Args {
     /// Scenario file (default: scenarios/paper-dynamic.toml).
-    #[arg(long)]
+    #[arg(long, value_parser = path(&range::SCENARIO))]
     scenario: Option<PathBuf>,
-    /// How long to soak once the daemons are ready (s, > 0).
-    #[arg(long, default_value_t = 600.0, value_parser = positive)]
+    /// How long to soak once the daemons are ready (s).
+    #[arg(long, default_value_t = 600.0, value_parser = real(&range::SOAK_DURATION_S))]
     duration_s: f64,
-    /// Planner time budget per replan (ms, > 0).
-    #[arg(long, default_value_t = 50.0, value_parser = positive)]
+    /// Planner time budget per replan (ms).
+    #[arg(long, default_value_t = 50.0, value_parser = real(&range::BUDGET_MS))]
     budget_ms: f64,
-    /// Obstacle period (ms, > 0; default: the scenario's, 200 ms for a static one).
-    #[arg(long, value_parser = positive)]
+    /// Obstacle period (ms; default: the scenario's, 200 ms for a static one).
+    #[arg(long, value_parser = real(&range::PERIOD_MS))]
     period_ms: Option<f64>,
     /// Obstacles in the field, in total (the feed adds the missing ones reproducibly; at
     /// least the scenario's, at most 64).
-    #[arg(long)]
+    #[arg(long, value_parser = int::<usize>(&range::OBSTACLES))]
     obstacles: Option<usize>,
-    /// Largest obstacle step per period (m, >= 0; dynamic scenarios only).
-    #[arg(long, value_parser = non_negative)]
+    /// Largest obstacle step per period (m; dynamic scenarios only).
+    #[arg(long, value_parser = real(&range::MAX_STEP))]
     max_step: Option<f64>,
     /// Write soak.json and latency.svg here.
-    #[arg(long)]
+    #[arg(long, value_parser = path(&range::OUT))]
     out: Option<PathBuf>,
     /// Fail when the snapshot -> path latency p99 exceeds this (ms).
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = real(&range::MAX_P99_MS))]
     max_p99_ms: Option<f64>,
     /// Fail when more planning cycles than this exceed their budget.
-    #[arg(long)]
+    #[arg(long, value_parser = int::<u64>(&range::MAX_OVERRUNS))]
     max_overruns: Option<u64>,
     /// Fail when any daemon's RSS grows by more than this after the warm-up (kB).
-    #[arg(long)]
+    #[arg(long, value_parser = int::<i64>(&range::MAX_RSS_GROWTH_KB))]
     max_rss_growth_kb: Option<i64>,
-    /// Fail when fewer snapshots than this got a path (%, 0..=100).
-    #[arg(long, value_parser = percent)]
+    /// Fail when fewer snapshots than this got a path (%).
+    #[arg(long, value_parser = real(&range::MIN_PLANNED_PCT))]
     min_planned_pct: Option<f64>,
     /// Fail when the run's iceoryx2 files grow by more than this many.
-    #[arg(long)]
+    #[arg(long, value_parser = int::<i64>(&range::MAX_SHM_GROWTH))]
     max_shm_growth: Option<i64>,
     /// Fail when the robot touched obstacles more often than this (ground truth).
-    #[arg(long)]
+    #[arg(long, value_parser = int::<u32>(&range::MAX_CONTACTS))]
     max_contacts: Option<u32>,
-    /// Fail when more final paths than this are not OK (UNSAFE, NO_PATH, STALE; %, 0..=100).
-    #[arg(long, value_parser = percent)]
+    /// Fail when more final paths than this are not OK (UNSAFE, NO_PATH, STALE; %).
+    #[arg(long, value_parser = real(&range::MAX_NOT_OK_PCT))]
     max_not_ok_pct: Option<f64>,
     /// Fail when the snapshot -> early path latency p99 exceeds this (ms).
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = real(&range::MAX_EARLY_P99_MS))]
     max_early_p99_ms: Option<f64>,
     /// Run the planner pinned to this CPU (sched_setaffinity before exec, like taskset -c).
-    #[arg(long)]
+    #[arg(long, value_parser = int::<usize>(&range::PIN_PLANNER))]
     pin_planner: Option<usize>,
     /// Run the feed, the simulator and this monitor pinned to this CPU (with
     /// `--pin-planner`: the planner alone on its core, so nothing waits for its time slice).
-    #[arg(long)]
+    #[arg(long, value_parser = int::<usize>(&range::PIN_OTHERS))]
     pin_others: Option<usize>,
     /// Seed of the obstacle motion, the extra obstacles and the planner.
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Service namespace (default: a fresh one of this run).
-    #[arg(long)]
+    #[arg(long, value_parser = parse_namespace)]
     namespace: Option<String>,
     /// iceoryx2 prefix (domain) (default: a fresh one of this run, removed afterwards).
-    #[arg(long)]
+    #[arg(long, value_parser = parse_prefix)]
     iox_prefix: Option<String>,
     /// Seconds between live lines (0: none).
-    #[arg(long, default_value_t = 5.0, value_parser = non_negative)]
+    #[arg(long, default_value_t = 5.0, value_parser = real(&range::LIVE_S))]
     live_s: f64,
     /// Echo the daemons' logs.
     #[arg(long)]
     verbose: bool,
     /// Record every topic of the soak into this MCAP file.
-    #[arg(long)]
+    #[arg(long, value_parser = path(&range::RECORD))]
     record: Option<PathBuf>,
     /// Two domains joined by two bridges over Zenoh on loopback (see `launch --split`).
     #[arg(long)]
     split: bool,
     /// The loopback TCP port of --split's Zenoh link (default: a free one).
-    #[arg(long, requires = "split", value_parser = clap::value_parser!(u16).range(1..))]
+    #[arg(long, requires = "split", value_parser = int::<u16>(&range::PORT))]
     port: Option<u16>,
-}
-
-fn positive(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        _ => Err(format!("'{s}' is not a number > 0")),
-    }
-}
-
-fn non_negative(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-        _ => Err(format!("'{s}' is not a number >= 0")),
-    }
-}
-
-fn percent(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if (0.0..=100.0).contains(&v) => Ok(v),
-        _ => Err(format!("'{s}' is not a percentage 0..=100")),
-    }
 }
 
 fn bad_flag(msg: String) -> ExitCode {
@@ -136,7 +117,10 @@ fn bad_flag(msg: String) -> ExitCode {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let args = match Args::try_parse() {
+        Ok(args) => args,
+        Err(e) => return node_runtime::cli::flag_error("soak", &e),
+    };
     let path = args.scenario.clone().unwrap_or_else(default_scenario);
     let scenario = match Scenario::load(&path) {
         Ok(s) => s,
