@@ -356,80 +356,115 @@ pub struct Thresholds {
     pub max_early_p99_ms: Option<f64>,
 }
 
+/// How a figure is held against its limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Rule {
+    /// Broken above the limit.
+    AtMost,
+    /// Broken above the limit, and when the figure is NaN (nothing was measured).
+    AtMostMeasured,
+    /// Broken below the limit, and when the figure is NaN.
+    AtLeastMeasured,
+}
+
+/// One row of [`Thresholds::check`]: the figure, its value and how it is written, the limit
+/// (`None`: not checked), the flag that set it, and the rule.
+type Limit = (String, f64, String, Option<f64>, &'static str, Rule);
+
 impl Thresholds {
     /// The limits `r` breaks, each naming its figure.
     pub fn check(&self, r: &Report) -> Vec<String> {
-        let mut out = Vec::new();
-        if let Some(max) = self.max_p99_ms
-            && (r.latency_ms.p99.is_nan() || r.latency_ms.p99 > max)
-        {
-            out.push(format!(
-                "latency_ms.p99 = {:.2} ms > --max-p99-ms {max}",
-                r.latency_ms.p99
-            ));
-        }
-        if let Some(max) = self.max_overruns
-            && r.counts.overruns > max
-        {
-            out.push(format!(
-                "counts.overruns = {} > --max-overruns {max}",
-                r.counts.overruns
-            ));
-        }
-        if let Some(max) = self.max_rss_growth_kb {
-            for d in &r.daemons {
-                if let Some(u) = &d.usage
-                    && u.rss_growth_kb > max
-                {
-                    out.push(format!(
-                        "{}: rss_growth_kb = {} > --max-rss-growth-kb {max}",
-                        d.name, u.rss_growth_kb
-                    ));
-                }
+        let (c, p99, early_p99) = (&r.counts, r.latency_ms.p99, r.early_latency_ms.p99);
+        // Every count and limit here is below 2^53, so exact as f64.
+        let n = |v: Option<i64>| v.map(|v| v as f64);
+        let ms = |v: f64| format!("{v:.2} ms");
+        let mut limits: Vec<Limit> = vec![
+            (
+                "latency_ms.p99".into(),
+                p99,
+                ms(p99),
+                self.max_p99_ms,
+                "--max-p99-ms",
+                Rule::AtMostMeasured,
+            ),
+            (
+                "counts.overruns".into(),
+                c.overruns as f64,
+                c.overruns.to_string(),
+                self.max_overruns.map(|v| v as f64),
+                "--max-overruns",
+                Rule::AtMost,
+            ),
+        ];
+        for d in &r.daemons {
+            if let Some(u) = &d.usage {
+                let kb = u.rss_growth_kb;
+                limits.push((
+                    format!("{}: rss_growth_kb", d.name),
+                    kb as f64,
+                    kb.to_string(),
+                    n(self.max_rss_growth_kb),
+                    "--max-rss-growth-kb",
+                    Rule::AtMost,
+                ));
             }
         }
-        if let Some(min) = self.min_planned_pct
-            && (r.counts.planned_pct.is_nan() || r.counts.planned_pct < min)
-        {
-            out.push(format!(
-                "counts.planned_pct = {:.1} % < --min-planned-pct {min}",
-                r.counts.planned_pct
-            ));
-        }
-        if let Some(max) = self.max_shm_growth
-            && r.shm.growth_files > max
-        {
-            out.push(format!(
-                "shm.growth_files = {} > --max-shm-growth {max}",
-                r.shm.growth_files
-            ));
-        }
-        if let Some(max) = self.max_contacts
-            && r.counts.collisions > max
-        {
-            out.push(format!(
-                "counts.collisions = {} > --max-contacts {max}",
-                r.counts.collisions
-            ));
-        }
-        if let Some(max) = self.max_not_ok_pct
-            && r.counts.paths_not_ok_pct > max
-        {
-            out.push(format!(
-                "counts.paths_not_ok_pct = {:.2} % > --max-not-ok-pct {max}",
-                r.counts.paths_not_ok_pct
-            ));
-        }
-        if let Some(max) = self.max_early_p99_ms
-            && r.early_latency_ms.p99 > max
-        {
-            out.push(format!(
-                "early_latency_ms.p99 = {:.2} ms > --max-early-p99-ms {max}",
-                r.early_latency_ms.p99
-            ));
-        }
-        out
+        let files = r.shm.growth_files;
+        limits.extend([
+            (
+                "counts.planned_pct".into(),
+                c.planned_pct,
+                format!("{:.1} %", c.planned_pct),
+                self.min_planned_pct,
+                "--min-planned-pct",
+                Rule::AtLeastMeasured,
+            ),
+            (
+                "shm.growth_files".into(),
+                files as f64,
+                files.to_string(),
+                n(self.max_shm_growth),
+                "--max-shm-growth",
+                Rule::AtMost,
+            ),
+            (
+                "counts.collisions".into(),
+                c.collisions.into(),
+                c.collisions.to_string(),
+                self.max_contacts.map(f64::from),
+                "--max-contacts",
+                Rule::AtMost,
+            ),
+            (
+                "counts.paths_not_ok_pct".into(),
+                c.paths_not_ok_pct,
+                format!("{:.2} %", c.paths_not_ok_pct),
+                self.max_not_ok_pct,
+                "--max-not-ok-pct",
+                Rule::AtMost,
+            ),
+            (
+                "early_latency_ms.p99".into(),
+                early_p99,
+                ms(early_p99),
+                self.max_early_p99_ms,
+                "--max-early-p99-ms",
+                Rule::AtMost,
+            ),
+        ]);
+        limits.into_iter().filter_map(broken).collect()
     }
+}
+
+/// The line of a broken limit, `None` when it holds or is not checked.
+fn broken((figure, value, shown, limit, flag, rule): Limit) -> Option<String> {
+    let limit = limit?;
+    let (is_broken, op) = match rule {
+        Rule::AtMost => (value > limit, ">"),
+        Rule::AtMostMeasured => (value.is_nan() || value > limit, ">"),
+        Rule::AtLeastMeasured => (value.is_nan() || value < limit, "<"),
+    };
+    is_broken.then(|| format!("{figure} = {shown} {op} {flag} {limit}"))
 }
 
 /// The end-of-run table.
