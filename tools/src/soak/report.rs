@@ -360,11 +360,11 @@ pub struct Thresholds {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Rule {
     /// Broken above the limit.
-    AtMost,
+    Most,
     /// Broken above the limit, and when the figure is NaN (nothing was measured).
-    AtMostMeasured,
+    MostMeasured,
     /// Broken below the limit, and when the figure is NaN.
-    AtLeastMeasured,
+    LeastMeasured,
 }
 
 /// One row of [`Thresholds::check`]: the figure, its value and how it is written, the limit
@@ -385,7 +385,7 @@ impl Thresholds {
                 ms(p99),
                 self.max_p99_ms,
                 "--max-p99-ms",
-                Rule::AtMostMeasured,
+                Rule::MostMeasured,
             ),
             (
                 "counts.overruns".into(),
@@ -393,7 +393,7 @@ impl Thresholds {
                 c.overruns.to_string(),
                 self.max_overruns.map(|v| v as f64),
                 "--max-overruns",
-                Rule::AtMost,
+                Rule::Most,
             ),
         ];
         for d in &r.daemons {
@@ -405,7 +405,7 @@ impl Thresholds {
                     kb.to_string(),
                     n(self.max_rss_growth_kb),
                     "--max-rss-growth-kb",
-                    Rule::AtMost,
+                    Rule::Most,
                 ));
             }
         }
@@ -417,7 +417,7 @@ impl Thresholds {
                 format!("{:.1} %", c.planned_pct),
                 self.min_planned_pct,
                 "--min-planned-pct",
-                Rule::AtLeastMeasured,
+                Rule::LeastMeasured,
             ),
             (
                 "shm.growth_files".into(),
@@ -425,7 +425,7 @@ impl Thresholds {
                 files.to_string(),
                 n(self.max_shm_growth),
                 "--max-shm-growth",
-                Rule::AtMost,
+                Rule::Most,
             ),
             (
                 "counts.collisions".into(),
@@ -433,7 +433,7 @@ impl Thresholds {
                 c.collisions.to_string(),
                 self.max_contacts.map(f64::from),
                 "--max-contacts",
-                Rule::AtMost,
+                Rule::Most,
             ),
             (
                 "counts.paths_not_ok_pct".into(),
@@ -441,7 +441,7 @@ impl Thresholds {
                 format!("{:.2} %", c.paths_not_ok_pct),
                 self.max_not_ok_pct,
                 "--max-not-ok-pct",
-                Rule::AtMost,
+                Rule::Most,
             ),
             (
                 "early_latency_ms.p99".into(),
@@ -449,7 +449,7 @@ impl Thresholds {
                 ms(early_p99),
                 self.max_early_p99_ms,
                 "--max-early-p99-ms",
-                Rule::AtMost,
+                Rule::Most,
             ),
         ]);
         limits.into_iter().filter_map(broken).collect()
@@ -460,9 +460,9 @@ impl Thresholds {
 fn broken((figure, value, shown, limit, flag, rule): Limit) -> Option<String> {
     let limit = limit?;
     let (is_broken, op) = match rule {
-        Rule::AtMost => (value > limit, ">"),
-        Rule::AtMostMeasured => (value.is_nan() || value > limit, ">"),
-        Rule::AtLeastMeasured => (value.is_nan() || value < limit, "<"),
+        Rule::Most => (value > limit, ">"),
+        Rule::MostMeasured => (value.is_nan() || value > limit, ">"),
+        Rule::LeastMeasured => (value.is_nan() || value < limit, "<"),
     };
     is_broken.then(|| format!("{figure} = {shown} {op} {flag} {limit}"))
 }
