@@ -251,14 +251,7 @@ pub const SCENARIO: &[Range] = &[
         Kind::Real,
         "±10 km: larger is a unit error",
     ),
-    Range::real(
-        "obstacles[i].r",
-        "m",
-        0.0,
-        WORLD_LIMIT_M,
-        "a disc has a positive radius",
-    )
-    .open_lo(),
+    disc_radius("obstacles[i].r"),
     Range::real(
         "dynamics.period_s",
         "s",
@@ -355,14 +348,7 @@ pub const MESSAGES: &[Range] = &[
     ),
     Range::world("ObstacleSnapshot.obstacles.x", Kind::Real, "±10 km"),
     Range::world("ObstacleSnapshot.obstacles.y", Kind::Real, "±10 km"),
-    Range::real(
-        "ObstacleSnapshot.obstacles.r",
-        "m",
-        0.0,
-        WORLD_LIMIT_M,
-        "a disc has a positive radius",
-    )
-    .open_lo(),
+    disc_radius("ObstacleSnapshot.obstacles.r"),
     Range::real(
         "ObstacleSnapshot.obstacles.speed",
         "m/s",
@@ -516,6 +502,18 @@ pub const UNRANGED_FIELDS: &[(&str, &str)] = &[
         "ranged through their norm, `ObstacleSnapshot.obstacles.speed`",
     ),
 ];
+
+/// `(0, WORLD_LIMIT_M]` m of a disc's radius.
+const fn disc_radius(input: &'static str) -> Range {
+    Range::real(
+        input,
+        "m",
+        0.0,
+        WORLD_LIMIT_M,
+        "a disc has a positive radius",
+    )
+    .open_lo()
+}
 
 /// `[0, hi]` of a code or bit set (`unit` "code" or "bits").
 const fn code(input: &'static str, unit: &'static str, hi: u32, why: &'static str) -> Range {
