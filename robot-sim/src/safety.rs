@@ -15,14 +15,17 @@
 //! Turning in place is left alone (it moves no part of the disc). Pure: the caller passes
 //! the time.
 //!
-//! **One margin rule with the planner.** The layer's reach — robot radius + `margin` +
-//! `growth_cap`, 0.28 m by default — stays below the planner's clearance (0.3 m, the
-//! daemon's default `--clearance`; checked by a test in `planner-daemon`), so a path the
-//! planner accepted on the snapshot the robot holds never trips the layer, not even where
-//! it passes a still disc at exactly the clearance. The layer acts on what the planner
-//! could not know: an obstacle that moved toward the path since the path's snapshot, a path
-//! about to turn stale. (An unbounded growth — the full bound model over the look-ahead —
-//! held the robot in front of such a disc for as long as the world stood still.)
+//! **One margin rule with the planner.** Around an obstacle whose velocity estimate says it
+//! stands still, the layer's reach — robot radius + `margin` + `growth_cap`, 0.28 m by
+//! default — stays below the planner's clearance (0.3 m, the daemon's default `--clearance`;
+//! checked by a test in `planner-daemon`), so a path the planner accepted past a still disc,
+//! even at exactly the clearance, never trips the layer. (The full bound model over the
+//! look-ahead held the robot in front of such a disc for as long as it stood still.) A
+//! moving obstacle may be anywhere its speed bound reaches since the snapshot — the growth
+//! the planner's time-aware cost also gives it over its horizon — so the layer slows the
+//! robot before a wandering obstacle's possible step into its way. A feed that sends no
+//! velocities (all zero) gets the capped growth for every obstacle: the planner's bound
+//! model carries the margin for moving obstacles there.
 
 use ipc_types::{MovingDisc, Pose2};
 
@@ -30,6 +33,8 @@ use crate::kinematics::{DiffDrive, Twist};
 
 /// Steps of the look-ahead.
 const STEPS: usize = 10;
+/// An obstacle whose velocity estimate is slower than this (m/s) stands still.
+const STILL_SPEED: f64 = 0.01;
 /// The speed scales tried, fastest first.
 pub const SCALES: [f64; 5] = [1.0, 0.75, 0.5, 0.25, 0.0];
 
@@ -42,8 +47,9 @@ pub struct SafetyParams {
     pub stop_within_s: f64,
     /// Extra distance kept from an obstacle beyond the robot's radius (m), >= 0; 0.02.
     pub margin: f64,
-    /// The largest growth of an obstacle's region (m), >= 0; 0.06 — the margin rule in the
-    /// module doc keeps `robot radius + margin + growth_cap` below the planner's clearance.
+    /// The largest growth of a still obstacle's region (m), >= 0; 0.06 — the margin rule in
+    /// the module doc keeps `robot radius + margin + growth_cap` below the planner's
+    /// clearance. A moving obstacle grows by its whole bound.
     pub growth_cap: f64,
     /// Trust the obstacles' velocity estimates (their centres move with them); `false` (the
     /// default): an obstacle may be anywhere its speed bound reaches, around its snapshot
@@ -64,8 +70,8 @@ impl Default for SafetyParams {
 }
 
 impl SafetyParams {
-    /// The distance from a robot of `robot_radius` (m) at which an obstacle's snapshot edge
-    /// can trip the layer: the radius, the margin and the largest growth.
+    /// The distance from a robot of `robot_radius` (m) at which a still obstacle's snapshot
+    /// edge can trip the layer: the radius, the margin and the largest growth.
     pub fn reach(&self, robot_radius: f64) -> f64 {
         robot_radius + self.margin + self.growth_cap
     }
@@ -184,7 +190,13 @@ impl SafetyLayer {
                 } else {
                     m.centre_at(t)
                 };
-                let growth = (bound * t).min(self.params.growth_cap);
+                // A moving obstacle may be anywhere its bound reaches; a still one grows by
+                // the capped allowance only (the margin rule in the module doc).
+                let growth = if m.speed() > STILL_SPEED {
+                    bound * t
+                } else {
+                    (bound * t).min(self.params.growth_cap)
+                };
                 worst = worst.min(at.position().dist(c) - m.disc.r - reach - growth);
             }
         }
@@ -243,6 +255,19 @@ mod tests {
         let nearer = [MovingDisc::still(Disc::new(0.4, 0.75, 0.5))];
         let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &nearer, 0.2, 0.5);
         assert!(l.slowed, "{l:?}");
+    }
+
+    #[test]
+    fn a_moving_obstacle_beside_the_path_grows_by_its_whole_bound() {
+        // The disc 0.3 m beside the line at x = 0.4, walking along it: it may step into the
+        // robot's way anywhere its 0.5 m/s bound reaches, so the robot slows.
+        let walking = [MovingDisc::new(Disc::new(0.4, 0.8, 0.5), 0.1, 0.0)];
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &walking, 0.2, 0.5);
+        assert!(l.slowed, "{l:?}");
+        // Standing there, the same disc leaves the robot alone.
+        let standing = [MovingDisc::still(walking[0].disc)];
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &standing, 0.2, 0.5);
+        assert!(!l.slowed, "{l:?}");
     }
 
     #[test]
