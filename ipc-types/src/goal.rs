@@ -19,7 +19,7 @@
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::header::{FUTURE_TOLERANCE_NS, Header};
+use crate::header::Header;
 use crate::message::{self, Message, MessageError};
 use crate::ranges;
 use crate::world::Point2;
@@ -76,12 +76,7 @@ impl Message for Goal {
     }
 
     fn validate(&self, now_ns: u64) -> Result<(), MessageError> {
-        Header::check_stamp(
-            "header.stamp_ns",
-            self.header.stamp_ns,
-            now_ns,
-            FUTURE_TOLERANCE_NS,
-        )?;
+        self.header.check_now(now_ns)?;
         message::finite("goal", &[self.x, self.y])?;
         message::ranged("goal.x", 0, self.x, ranges::message("Goal.x"))?;
         message::ranged("goal.y", 0, self.y, ranges::message("Goal.y"))
@@ -122,7 +117,7 @@ mod tests {
         let future = Goal {
             header: Header {
                 seq: 2,
-                stamp_ns: 10 + 2 * FUTURE_TOLERANCE_NS,
+                stamp_ns: 10 + 2 * crate::header::FUTURE_TOLERANCE_NS,
             },
             ..sut
         };

@@ -60,6 +60,19 @@ impl Header {
     }
 }
 
+impl Header {
+    /// Rejects this header's stamp (field `header.stamp_ns`) when it is more than
+    /// [`FUTURE_TOLERANCE_NS`] after `now_ns`: the first check of every message's `validate`.
+    pub fn check_now(&self, now_ns: u64) -> Result<(), MessageError> {
+        Self::check_stamp(
+            "header.stamp_ns",
+            self.stamp_ns,
+            now_ns,
+            FUTURE_TOLERANCE_NS,
+        )
+    }
+}
+
 /// How far in the future a stamp may be before a receiver rejects it (ns).
 ///
 /// All processes read the same `CLOCK_MONOTONIC`, so a correct stamp is never in the future;

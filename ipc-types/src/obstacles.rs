@@ -40,7 +40,7 @@
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::header::{FUTURE_TOLERANCE_NS, Header};
+use crate::header::Header;
 use crate::message::{self, CapacityError, Message, MessageError};
 use crate::ranges;
 use crate::world::{Disc, MovingDisc};
@@ -236,12 +236,7 @@ impl Message for ObstacleSnapshot {
     }
 
     fn validate(&self, now_ns: u64) -> Result<(), MessageError> {
-        Header::check_stamp(
-            "header.stamp_ns",
-            self.header.stamp_ns,
-            now_ns,
-            FUTURE_TOLERANCE_NS,
-        )?;
+        self.header.check_now(now_ns)?;
         message::count_fits("count", self.count, MAX_OBSTACLES)?;
         if self.flags & !OBSTACLES_KNOWN_FLAGS != 0 {
             return Err(MessageError::UnknownCode {
@@ -455,7 +450,7 @@ mod tests {
     #[test]
     fn validate_rejects_a_stamp_from_the_future() {
         let mut sut = valid();
-        sut.header.stamp_ns = 10 * FUTURE_TOLERANCE_NS;
+        sut.header.stamp_ns = 10 * crate::header::FUTURE_TOLERANCE_NS;
         assert_eq!(
             sut.validate(0).unwrap_err().kind(),
             MessageErrorKind::FutureStamp

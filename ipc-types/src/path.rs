@@ -287,7 +287,7 @@ impl Message for PlannedPath {
 
     fn validate(&self, now_ns: u64) -> Result<(), MessageError> {
         let tol = FUTURE_TOLERANCE_NS;
-        Header::check_stamp("header.stamp_ns", self.header.stamp_ns, now_ns, tol)?;
+        self.header.check_now(now_ns)?;
         Header::check_stamp("obstacles_stamp_ns", self.obstacles_stamp_ns, now_ns, tol)?;
         Header::check_stamp("state_stamp_ns", self.state_stamp_ns, now_ns, tol)?;
         message::count_fits("count", self.count, MAX_WAYPOINTS)?;

@@ -42,7 +42,7 @@
 #[cfg(feature = "iceoryx2")]
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::header::{FUTURE_TOLERANCE_NS, Header};
+use crate::header::Header;
 use crate::message::{self, Message, MessageError};
 use crate::ranges;
 use crate::world::{Point2, Pose2};
@@ -191,12 +191,7 @@ impl Message for RobotState {
     }
 
     fn validate(&self, now_ns: u64) -> Result<(), MessageError> {
-        Header::check_stamp(
-            "header.stamp_ns",
-            self.header.stamp_ns,
-            now_ns,
-            FUTURE_TOLERANCE_NS,
-        )?;
+        self.header.check_now(now_ns)?;
         message::finite("odom", &[self.odom.x, self.odom.y, self.odom.theta])?;
         message::finite("truth", &[self.truth.x, self.truth.y, self.truth.theta])?;
         message::finite("velocity", &[self.v_mps, self.omega_radps])?;
