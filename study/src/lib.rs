@@ -3,7 +3,6 @@
 //! pure libraries (`planner`, the `robot-sim` and `obstacle-feed` libraries) on a simulated
 //! clock.
 //!
-//! - [`cli`]: the flags `montecarlo` and `worlds` share (budgets, population size);
 //! - [`trial`]: the start/goal draw of trial `k` (SPEC §1);
 //! - [`closed_loop`]: the three daemons' pure cores on a simulated clock;
 //! - [`montecarlo`]: configuration, static and dynamic trials, the runner, records, summaries,
@@ -11,8 +10,10 @@
 //! - [`stats`]: the Wilcoxon rank-sum test as MATLAB's `ranksum` (SPEC §7);
 //! - [`plots`]: the SVG figures (paths, convergence, box plots, mean ± std);
 //! - [`worlds`]: the random-world benchmark (issue 12).
+//!
+//! The flags the two binaries share (budgets, population size) are in `src/bin/common/cli.rs`,
+//! outside the library: the library parses no command line.
 
-pub mod cli;
 pub mod closed_loop;
 pub mod montecarlo;
 pub mod plots;

@@ -112,20 +112,58 @@ fn small_run_writes_consistent_files_and_does_not_depend_on_jobs() {
                 assert!((0.0..=1.0).contains(&p), "{mode} {alg} {metric} p = {p}");
             }
         }
-        let lengths: Vec<f64> = rows
-            .iter()
-            .filter(|r| r[col("mode")] == mode && r[col("algorithm")] == "hybrid")
-            .map(|r| r[col("length")].parse().unwrap())
-            .collect();
-        assert_eq!(lengths.len(), TRIALS);
-        let mean = lengths.iter().sum::<f64>() / TRIALS as f64;
-        let json_mean = m["algorithms"]["hybrid"]["length"]["mean"]
-            .as_f64()
-            .unwrap();
-        assert!(
-            (mean - json_mean).abs() <= 1e-12 * mean,
-            "{mean} vs {json_mean}"
-        );
+        // Every statistic of every algorithm, recomputed here from trials.csv.
+        for alg in ALGS {
+            let mine: Vec<&Vec<&str>> = rows
+                .iter()
+                .filter(|r| r[col("mode")] == mode && r[col("algorithm")] == alg)
+                .collect();
+            assert_eq!(mine.len(), TRIALS, "{mode} {alg}");
+            let values = |name: &str| -> Vec<f64> {
+                mine.iter()
+                    .filter_map(|r| r[col(name)].parse::<f64>().ok())
+                    .filter(|v| v.is_finite())
+                    .collect()
+            };
+            let a = &m["algorithms"][alg];
+            let close = |what: &str, mine: f64, json: &Value| {
+                let json = json.as_f64().unwrap_or(f64::NAN);
+                let same = (mine.is_nan() && json.is_nan())
+                    || (mine - json).abs() <= 1e-9 * mine.abs().max(1.0);
+                assert!(same, "{mode} {alg} {what}: csv {mine} vs summary {json}");
+            };
+            for metric in ["length", "duration"] {
+                let mut v = values(metric);
+                v.sort_by(f64::total_cmp);
+                let n = v.len() as f64;
+                let mean = v.iter().sum::<f64>() / n;
+                let std =
+                    (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0)).sqrt();
+                let median = if v.len() % 2 == 1 {
+                    v[v.len() / 2]
+                } else {
+                    0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2])
+                };
+                close(&format!("{metric} mean"), mean, &a[metric]["mean"]);
+                close(&format!("{metric} std"), std, &a[metric]["std"]);
+                close(&format!("{metric} median"), median, &a[metric]["median"]);
+                close(&format!("{metric} min"), v[0], &a[metric]["min"]);
+                close(&format!("{metric} max"), v[v.len() - 1], &a[metric]["max"]);
+            }
+            let feasible = mine.iter().filter(|r| r[col("feasible")] == "true").count();
+            close(
+                "feasible_fraction",
+                feasible as f64 / TRIALS as f64,
+                &a["feasible_fraction"],
+            );
+            let gaps = values("gap");
+            let mean_gap = if gaps.is_empty() {
+                f64::NAN
+            } else {
+                gaps.iter().sum::<f64>() / gaps.len() as f64
+            };
+            close("mean_gap", mean_gap, &a["mean_gap"]);
+        }
     }
 
     // Static: a collision-free polyline is a path for the point robot, so never shorter than

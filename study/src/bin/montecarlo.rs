@@ -9,18 +9,23 @@
 //! on `scenarios/paper-dynamic.toml` (or only the one `--mode` names). Bad flags print one
 //! line and exit with code 2; a failed run exits with 1.
 
+// Shared by both binaries of the crate; each uses part of it.
+#[allow(dead_code)]
+#[path = "common/cli.rs"]
+mod cli;
+
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Parser;
+use cli::{BudgetArgs, time_budget};
 use indicatif::{ProgressBar, ProgressStyle};
 use ipc_types::scenario::Scenario;
 use node_runtime::ranges::{int, path, real, tools as range};
 use planner::optim::Budget;
 use planner::replan::ReplanConfig;
-use study::cli::{BudgetArgs, time_budget};
 use study::montecarlo::{
     Contender, DEFAULT_REPLAN_EVALS, DEFAULT_STATIC_EVALS, DynamicParams, Mode, ModeRun,
     StudyConfig, run_study, write_outputs,

@@ -11,15 +11,20 @@
 //! are not reproducible (the machine's load changes them); `--max-evals` budgets are. Bad
 //! flags print one line and exit with code 2.
 
+// Shared by both binaries of the crate; each uses part of it.
+#[allow(dead_code)]
+#[path = "common/cli.rs"]
+mod cli;
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::Parser;
+use cli::{BudgetArgs, parse_discs, parse_radius};
 use node_runtime::ranges::{int, path, text, tools as range};
 use planner::optim::Budget;
 use planner::worlds::WorldSpec;
-use study::cli::{BudgetArgs, parse_discs, parse_radius};
 use study::worlds::{
     BenchVariant, SeedSet, WorldRecord, run_world, summarise, table_md, to_csv, worlds,
 };
