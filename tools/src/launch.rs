@@ -38,7 +38,8 @@ pub struct Summary {
     pub driven_length_m: f64,
     /// Paths published.
     pub replans: usize,
-    /// Paths not flagged OK.
+    /// Paths the robot cannot follow (neither OK, STANDOFF nor EVADE), counted as the soak
+    /// counts them.
     pub paths_not_ok: usize,
     /// Planning time per cycle, median (ms).
     pub planning_ms_p50: f64,
@@ -94,7 +95,7 @@ pub fn summarise(
         paths_not_ok: record
             .paths
             .iter()
-            .filter(|p| p.msg.status != ipc_types::PATH_OK)
+            .filter(|p| !ipc_types::path_is_followable(p.msg.status))
             .count(),
         planning_ms_p50: q(&planning, 50.0),
         planning_ms_p99: q(&planning, 99.0),
