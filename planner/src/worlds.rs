@@ -166,6 +166,23 @@ pub fn generate(spec: &WorldSpec, seed: u64) -> RandomWorld {
     }
 }
 
+/// A fixed hard world on the ±10 m field: four walls of touching discs (radius 0.6) at
+/// x = −6, −2, 2, 6, alternately from the lower and the upper edge to 1.5 m past the centre
+/// line, so the exact path from (−9, 0) to (9, 0) weaves between them and a three-handle spline
+/// cannot follow it (the tests of the handle choice use it).
+pub fn slalom() -> Vec<Disc> {
+    let mut discs = Vec::new();
+    for (i, x) in [-6.0, -2.0, 2.0, 6.0].into_iter().enumerate() {
+        let sign = if i % 2 == 0 { -1.0 } else { 1.0 };
+        let mut y = -10.0 + 0.6;
+        while y < 1.5 {
+            discs.push(Disc::new(x, sign * y, 0.6));
+            y += 1.0;
+        }
+    }
+    discs
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,25 +7,8 @@ use planner::optim::Budget;
 use planner::path::{PathParams, min_clearance};
 use planner::plan::safe::construct;
 use planner::plan::{Handles, Planner, PlannerConfig, Shortfall, Variant, World};
-use planner::worlds::{WorldSpec, generate};
+use planner::worlds::{WorldSpec, generate, slalom};
 use proptest::prelude::*;
-
-/// A slalom: the exact path weaves between alternating walls of touching discs, so a
-/// three-handle spline cannot follow it.
-fn slalom() -> Vec<Disc> {
-    let mut discs = Vec::new();
-    for (i, x) in [-6.0, -2.0, 2.0, 6.0].into_iter().enumerate() {
-        // A wall from the field's edge to 1.5 m past the centre line, alternately from below
-        // and from above.
-        let sign = if i % 2 == 0 { -1.0 } else { 1.0 };
-        let mut y = -10.0 + 0.6;
-        while y < 1.5 {
-            discs.push(Disc::new(x, sign * y, 0.6));
-            y += 1.0;
-        }
-    }
-    discs
-}
 
 fn config(handles: Handles, n: usize, warm_start: bool) -> PlannerConfig {
     PlannerConfig {

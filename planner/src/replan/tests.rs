@@ -423,18 +423,9 @@ fn a_goal_outside_the_bounds_is_rejected_once_per_kind_and_the_last_good_goal_ke
     assert_eq!(sut.goal().seq, 2);
 }
 
-/// Walls of touching discs, alternately from below and above, between (-9, 0) and (9, 0).
+/// [`crate::worlds::slalom`] as a snapshot.
 fn slalom(seq: u64) -> ObstacleSnapshot {
-    let mut discs = Vec::new();
-    for (i, x) in [-6.0, -2.0, 2.0, 6.0].into_iter().enumerate() {
-        let sign = if i % 2 == 0 { -1.0 } else { 1.0 };
-        let mut y = -10.0 + 0.6;
-        while y < 1.5 {
-            discs.push(Disc::new(x, sign * y, 0.6));
-            y += 1.0;
-        }
-    }
-    ObstacleSnapshot::from_slice(header(seq), &discs).unwrap()
+    ObstacleSnapshot::from_slice(header(seq), &crate::worlds::slalom()).unwrap()
 }
 
 #[test]
