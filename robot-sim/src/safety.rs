@@ -192,7 +192,7 @@ impl SafetyLayer {
                 };
                 // A moving obstacle may be anywhere its bound reaches; a still one grows by
                 // the capped allowance only (the margin rule in the module doc).
-                let growth = if m.speed() > STILL_SPEED {
+                let growth = if m.vx * m.vx + m.vy * m.vy > STILL_SPEED * STILL_SPEED {
                     bound * t
                 } else {
                     (bound * t).min(self.params.growth_cap)
