@@ -17,8 +17,9 @@
 //!
 //! A snapshot that makes the current path unsafe first gets an **early** path
 //! ([`Replanner::plan_early`]: the warm-started population's best on a small evaluation
-//! budget, `PATH_PHASE_EARLY`), then the full plan at the end of the budget. The planning
-//! call runs on the budget less a [`DeadlineGuard`] learnt from recent overshoots. The
+//! budget, `PATH_PHASE_EARLY`), then the full plan at the end of the budget. A time budget
+//! runs from the snapshot's acceptance (one [`Clock`] per cycle: the early path and the
+//! decision are spent from it), less a [`DeadlineGuard`] learnt from recent overshoots. The
 //! facts the daemon logs (reject counts, unsafe streaks, planning-time summaries, escapes
 //! that were impossible) are kept here too.
 
@@ -47,7 +48,7 @@ pub use guard::DeadlineGuard;
 pub use motion::MotionMargin;
 pub use predict::{Model, Prediction};
 
-use crate::optim::Budget;
+use crate::optim::{Budget, Clock};
 use crate::plan::Planner;
 use target::Agility;
 
@@ -86,7 +87,9 @@ pub struct ReplanConfig {
 
 impl Default for ReplanConfig {
     /// Bound model capped at 0.5 m, a time-aware horizon of 0.6 s (three periods of the
-    /// paper's 0.2 s) with 50 ms of latency, evasion over 0.6 s, the paper's DWMR (0.5 m/s,
+    /// paper's 0.2 s) with 50 ms of latency, evasion over 0.4 s (tuned on trials 100-149 of
+    /// paper-dynamic, dyn-fast and dyn-crowded: 0.6 s drove 4 % farther, 0.3 s let the robot be
+    /// reached), the paper's DWMR (0.5 m/s,
     /// 3 rad/s), standoff margin 0.1 m, motion margin 1.5 periods, early paths of 300
     /// evaluations, a 4 s look-ahead along directed obstacles' tracks.
     fn default() -> Self {
@@ -95,7 +98,7 @@ impl Default for ReplanConfig {
             cap: 0.5,
             horizon_s: 0.6,
             latency_s: 0.05,
-            evade_horizon_s: 0.6,
+            evade_horizon_s: 0.4,
             agility: Agility { v: 0.5, w: 3.0 },
             standoff_margin: 0.1,
             motion_periods: 1.5,
@@ -164,8 +167,9 @@ pub struct Replanner {
     guard: DeadlineGuard,
     /// The budget given to the planner in the last final planning call.
     inner: Budget,
-    /// Time spent on an early path since the last snapshot (taken from the final's budget).
-    early_spent: Duration,
+    /// The clock of the cycle under way, started when its snapshot was accepted: the early
+    /// path, the decision and the final plan all spend a time budget on it.
+    cycle: Option<Clock>,
     start: Point2,
     goal: GoalTarget,
     snapshot: Option<Snapshot>,
@@ -200,7 +204,7 @@ impl Replanner {
             budget,
             guard: DeadlineGuard::new(time),
             inner: budget,
-            early_spent: Duration::ZERO,
+            cycle: None,
             start,
             goal: GoalTarget {
                 seq: 0,
@@ -279,7 +283,7 @@ impl Replanner {
             obstacles,
             speed_bound: msg.speed_bound_mps,
         });
-        self.early_spent = Duration::ZERO;
+        self.cycle = Some(Clock::start());
         Ok(std::mem::replace(&mut self.outage, false))
     }
 
@@ -378,14 +382,13 @@ impl Replanner {
     }
 
     /// Turns `attempt` into the message to publish under `header`, and remembers it as the
-    /// last path. The planning time is the planner's own measure of its call
-    /// ([`crate::plan::Plan::elapsed`]; zero for a call that could not run).
+    /// last path. The planning time is the cycle's, from the snapshot's acceptance to the end
+    /// of the planning call ([`crate::plan::Plan::elapsed`]; zero for a call that could not
+    /// run).
     pub fn finish(&mut self, attempt: &Attempt, header: Header) -> Cycle {
         let planning = attempt.elapsed();
         let early = attempt.phase() == ipc_types::PATH_PHASE_EARLY;
-        if early {
-            self.early_spent += planning;
-        } else {
+        if !early {
             self.guard.record(self.inner, planning);
         }
         let msg = self.message(attempt, header, planning);
@@ -394,7 +397,7 @@ impl Replanner {
         let recovered = ok && self.bad_streak;
         self.bad_streak = !ok;
         self.last_path = Some(msg);
-        let overrun = !early && self.times.record(planning + self.early_spent, self.budget);
+        let overrun = !early && self.times.record(planning, self.budget);
         Cycle {
             msg,
             bad_streak_started,

@@ -92,6 +92,16 @@ impl Allowance {
         }
     }
 
+    /// `budget`, counted from `clock`'s start: time the caller spent on `clock` before the
+    /// call is spent from a time budget too.
+    pub fn from_start(budget: Budget, clock: Clock) -> Self {
+        Self {
+            budget,
+            clock,
+            from: Duration::ZERO,
+        }
+    }
+
     /// The budget granted.
     pub fn budget(&self) -> Budget {
         self.budget

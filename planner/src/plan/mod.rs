@@ -64,7 +64,7 @@ pub struct Plan {
     pub evals: u64,
     /// Swarm iterations.
     pub iterations: usize,
-    /// Wall time of the whole call.
+    /// Wall time of the whole call, from its clock's start ([`Planner::plan_within`]).
     pub elapsed: Duration,
     /// `(elapsed_ms, evals, best_cost)` once per iteration, plus the refinement's end point.
     pub convergence: Vec<ConvergencePoint>,
@@ -162,8 +162,15 @@ impl Planner {
 
     /// Plan one path on `world` within `budget`.
     pub fn plan(&mut self, world: &World<'_>, budget: Budget) -> Result<Plan, PlanError> {
-        let clock = Clock::start();
-        let call = Allowance::new(budget, clock);
+        self.plan_within(world, Allowance::new(budget, Clock::start()))
+    }
+
+    /// Plan one path on `world` within `call`, a budget on a clock the caller may have
+    /// started earlier (the replanner's cycle: its decision counts against a time budget).
+    /// [`Plan::elapsed`] is measured from that clock's start.
+    pub fn plan_within(&mut self, world: &World<'_>, call: Allowance) -> Result<Plan, PlanError> {
+        let clock = call.clock();
+        let budget = call.budget();
         let refined = self.cfg.variant == Variant::Refined;
         let inflated = self.inflated(world.obstacles);
         let exact_length = self.exact_length_among(world, &inflated);

@@ -13,7 +13,7 @@ use ipc_types::{
 use super::publish::{self, Provenance, Timing};
 use super::target::segment_points;
 use super::{Replanner, Skip};
-use crate::optim::Budget;
+use crate::optim::{Allowance, Budget, Clock};
 use crate::path::{PathEval, min_clearance, travel_duration};
 use crate::plan::{Plan, PlanError, Shortfall, World};
 
@@ -77,28 +77,30 @@ impl Replanner {
     /// The cycle's final planning call on the last snapshot, or why there is none. A plan
     /// that cannot be followed (unsafe, no path) while an obstacle's region is about to
     /// reach the robot gives way to an evasion: the robot must not stop in the way.
+    ///
+    /// A time budget runs from the cycle's start (the snapshot's acceptance, else this call):
+    /// the early path and the decision are spent from it, so the final path is published
+    /// within the budget of the snapshot it answers.
     pub fn plan(&mut self) -> Result<Attempt, Skip> {
+        let clock = self.cycle.take().unwrap_or_else(Clock::start);
         let intent = self.decide()?;
         match intent {
-            Intent::Evade { to } => return Ok(self.segment_attempt(intent, to)),
+            Intent::Evade { to } => return Ok(self.segment_attempt(intent, to, clock)),
             Intent::Standoff { to, .. } if self.pose().position().dist(to) < AT_STANDOFF => {
-                return Ok(self.segment_attempt(intent, to));
+                return Ok(self.segment_attempt(intent, to, clock));
             }
             _ => {}
         }
         self.inner = self.guard.guarded(self.budget);
-        let budget = match self.inner {
-            Budget::Time(d) => Budget::Time(d.saturating_sub(self.early_spent)),
-            other => other,
-        };
-        let attempt = self.planner_attempt(intent, budget, PATH_PHASE_FINAL);
+        let call = Allowance::from_start(self.inner, clock);
+        let attempt = self.planner_attempt(intent, call, PATH_PHASE_FINAL);
         let status = self
             .message(&attempt, Header::default(), Duration::ZERO)
             .status;
         if !path_is_followable(status)
             && let Some(to) = self.evasion_target()
         {
-            return Ok(self.segment_attempt(Intent::Evade { to }, to));
+            return Ok(self.segment_attempt(Intent::Evade { to }, to, clock));
         }
         Ok(attempt)
     }
@@ -135,12 +137,13 @@ impl Replanner {
         if matches!(intent, Intent::Evade { .. }) {
             return None;
         }
-        let budget = Budget::Evaluations(self.cfg.early_evals);
-        Some(self.planner_attempt(intent, budget, PATH_PHASE_EARLY))
+        let clock = *self.cycle.get_or_insert_with(Clock::start);
+        let call = Allowance::new(Budget::Evaluations(self.cfg.early_evals), clock);
+        Some(self.planner_attempt(intent, call, PATH_PHASE_EARLY))
     }
 
-    /// The planner's call for `intent` (the goal or a standoff point) within `budget`.
-    fn planner_attempt(&mut self, intent: Intent, budget: Budget, phase: u32) -> Attempt {
+    /// The planner's call for `intent` (the goal or a standoff point) within `call`.
+    fn planner_attempt(&mut self, intent: Intent, call: Allowance, phase: u32) -> Attempt {
         let start = self.pose().position();
         let target = match intent {
             Intent::Standoff { to, .. } | Intent::Evade { to } => to,
@@ -156,7 +159,7 @@ impl Replanner {
         };
         let motion = self.motion();
         self.planner.set_motion(motion);
-        let mut result = self.planner.plan(&world, budget);
+        let mut result = self.planner.plan_within(&world, call);
         // The growth may close a gap that is open: "no path" is the real field's answer.
         let real: Vec<Disc> = self.real_discs();
         if let Ok(plan) = &mut result
@@ -180,8 +183,8 @@ impl Replanner {
     }
 
     /// The straight segment from the robot to `to`, for `intent` (an evasion, or the last
-    /// bit to a standoff point).
-    fn segment_attempt(&mut self, intent: Intent, to: Point2) -> Attempt {
+    /// bit to a standoff point), timed on the cycle's `clock`.
+    fn segment_attempt(&mut self, intent: Intent, to: Point2, clock: Clock) -> Attempt {
         let start = self.pose().position();
         let clearance = self.planner.config().path.clearance;
         let inflated: Vec<Disc> = self
@@ -207,7 +210,7 @@ impl Replanner {
             waypoints,
             evals: 0,
             iterations: 0,
-            elapsed: Duration::ZERO,
+            elapsed: clock.elapsed(),
             convergence: Vec::new(),
             shortfall: (min < 0.0).then_some(Shortfall::Segment),
         };
