@@ -44,6 +44,7 @@ fn tiny(jobs: usize) -> StudyConfig {
             },
         ],
         trials: TRIALS,
+        first_trial: 0,
         contenders: ALGS.iter().map(|a| a.parse().unwrap()).collect(),
         agents: 30,
         static_clearance: 0.0,

@@ -445,6 +445,17 @@ pub const EARLY_EVALS: Flag = same(&["montecarlo"], super::EARLY_EVALS);
 pub const LOOKAHEAD_S: Flag = same(&["montecarlo"], super::LOOKAHEAD_S);
 /// `montecarlo --standoff-margin-m`: the planner daemon's range.
 pub const STANDOFF_MARGIN_M: Flag = same(&["montecarlo"], super::STANDOFF_MARGIN_M);
+/// `montecarlo --first-trial`.
+pub const FIRST_TRIAL: Flag = flag(
+    &["montecarlo"],
+    i(
+        "--first-trial",
+        "trial",
+        0.0,
+        999_999.0,
+        "the first trial's index (its seed and start/goal draw)",
+    ),
+);
 /// `montecarlo --figure-trial`.
 pub const FIGURE_TRIAL: Flag = flag(
     &["montecarlo"],
@@ -455,7 +466,7 @@ pub const FIGURE_TRIAL: Flag = flag(
         999_999.0,
         "the trial drawn in the figures",
     )
-    .rule("below --trials"),
+    .rule("among the trials run"),
 );
 /// `worlds --worlds`.
 pub const WORLDS: Flag = flag(
@@ -550,6 +561,7 @@ pub const FLAGS: &[Flag] = &[
     HOLD_S,
     TAIL_S,
     TRIALS,
+    FIRST_TRIAL,
     JOBS,
     STATIC_CLEARANCE,
     CLEARANCE,

@@ -41,6 +41,10 @@ struct Args {
     /// Trials per mode (trial k: SPEC §1 start/goal draw k, seed k).
     #[arg(long, default_value_t = 50, value_parser = int::<usize>(&range::TRIALS))]
     trials: usize,
+    /// The first trial's index (trials --first-trial .. --first-trial + --trials run): seeds to
+    /// tune on that the reported study, from 0, does not use.
+    #[arg(long, default_value_t = 0, value_parser = int::<usize>(&range::FIRST_TRIAL))]
+    first_trial: usize,
     /// Comma-separated: hybrid,hho,avoa,woa,gwo,sca,refined.
     #[arg(
         long,
@@ -201,6 +205,7 @@ fn config(a: &Args) -> Result<StudyConfig, String> {
     let cfg = StudyConfig {
         runs,
         trials: a.trials,
+        first_trial: a.first_trial,
         contenders: a.algorithms.clone(),
         agents: a.budget.agents,
         static_clearance: a.static_clearance,

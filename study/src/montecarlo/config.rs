@@ -194,6 +194,9 @@ pub struct StudyConfig {
     pub runs: Vec<ModeRun>,
     /// Trials per mode (trial k has seed k).
     pub trials: usize,
+    /// The first trial's index: trials `first_trial .. first_trial + trials` run (a set of
+    /// seeds to tune on that the reported study, from 0, does not use).
+    pub first_trial: usize,
     /// The optimizers compared, in table order.
     pub contenders: Vec<Contender>,
     /// Population size N.
@@ -246,10 +249,13 @@ impl StudyConfig {
         if self.jobs == 0 {
             return Err(invalid("--jobs must be at least 1"));
         }
-        if self.figure_trial >= self.trials {
+        let last = self.first_trial.saturating_add(self.trials);
+        if self.figure_trial < self.first_trial || self.figure_trial >= last {
             return Err(invalid(format!(
-                "--figure-trial {} is not below --trials {}",
-                self.figure_trial, self.trials
+                "--figure-trial {} is not among the trials run ({} to {})",
+                self.figure_trial,
+                self.first_trial,
+                last - 1
             )));
         }
         for run in &self.runs {

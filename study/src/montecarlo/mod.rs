@@ -91,6 +91,7 @@ fn run_json(study: &Study, wall_s: Option<f64>) -> serde_json::Value {
         .collect();
     json!({
         "trials": cfg.trials,
+        "first_trial": cfg.first_trial,
         "algorithms": cfg.contenders.iter().map(|c| c.name()).collect::<Vec<_>>(),
         "agents": cfg.agents,
         "jobs": cfg.jobs,

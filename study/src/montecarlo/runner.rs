@@ -80,7 +80,7 @@ pub fn run_study(
         let (m, rest) = (i / per_mode, i % per_mode);
         (
             m,
-            rest / cfg.contenders.len(),
+            cfg.first_trial + rest / cfg.contenders.len(),
             cfg.contenders[rest % cfg.contenders.len()],
         )
     };
