@@ -238,3 +238,18 @@ pub fn iox_entries(prefix: &str) -> Vec<String> {
     out.sort();
     out
 }
+
+/// Writes the figures a test measured to `$REPLAN_FIGURES_DIR/<test>.json` when that variable
+/// is set (`docs/soak-results/faults.sh` sets it; the tests' `FIGURE` lines say the same in
+/// words). Without it nothing is written. A write error fails the test: a figures run that
+/// leaves no file must not pass silently.
+pub fn write_figures(test: &str, figures: serde_json::Value) {
+    let Some(dir) = std::env::var_os("REPLAN_FIGURES_DIR") else {
+        return;
+    };
+    let dir = PathBuf::from(dir);
+    std::fs::create_dir_all(&dir).expect("create $REPLAN_FIGURES_DIR");
+    let doc = serde_json::json!({ "test": test, "figures": figures });
+    let text = serde_json::to_string_pretty(&doc).expect("figures as JSON");
+    std::fs::write(dir.join(format!("{test}.json")), text + "\n").expect("write the figures");
+}
