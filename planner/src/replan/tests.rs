@@ -301,9 +301,8 @@ fn moving(seq: u64, discs: &[Disc], bound: f64) -> ObstacleSnapshot {
 #[test]
 fn an_obstacle_closing_on_a_standing_robot_makes_it_evade_away() {
     let mut sut = replanner();
-    // The robot stands at (0, 2); an obstacle's edge is 0.4 m away on its +x side: within
-    // the clearance (0.3 m) and the 0.4 s evasion horizon's reach at 0.5 m/s (0.2 m).
-    let close = [Disc::new(1.4, 2.0, 1.0)];
+    // The robot stands at (0, 2); an obstacle's edge is 0.5 m away on its +x side.
+    let close = [Disc::new(1.5, 2.0, 1.0)];
     sut.accept_snapshot(&moving(0, &close, 0.5), NOW).unwrap();
     sut.accept_state(&state(1, 0.0, 2.0, 0, 0), NOW).unwrap();
     let c = cycle(&mut sut, 0);
@@ -328,8 +327,7 @@ fn a_robot_at_its_goal_evades_a_threat_and_idles_without_one() {
         .unwrap();
     sut.accept_state(&at_goal, NOW).unwrap();
     assert_eq!(sut.plan().unwrap_err(), Skip::Reached);
-    // Its edge 0.4 m from the robot: within reach in the evasion horizon (0.3 + 0.2 m).
-    sut.accept_snapshot(&moving(1, &[Disc::new(6.0, 6.9, 0.5)], 0.5), NOW)
+    sut.accept_snapshot(&moving(1, &[Disc::new(6.0, 7.0, 0.5)], 0.5), NOW)
         .unwrap();
     let c = cycle(&mut sut, 0);
     assert_eq!(c.msg.status, PATH_EVADE, "the planner never idles blind");
@@ -338,8 +336,7 @@ fn a_robot_at_its_goal_evades_a_threat_and_idles_without_one() {
 #[test]
 fn a_robot_closed_in_from_every_side_is_counted_trapped() {
     let mut sut = replanner();
-    // Twelve edges 0.4 m from the robot, each within reach in the evasion horizon.
-    sut.accept_snapshot(&moving(0, &ring(0.0, 2.0, 1.0, 0.6, 12), 0.5), NOW)
+    sut.accept_snapshot(&moving(0, &ring(0.0, 2.0, 1.2, 0.6, 12), 0.5), NOW)
         .unwrap();
     sut.accept_state(&state(1, 0.0, 2.0, 0, 0), NOW).unwrap();
     let attempt = sut.plan().unwrap();

@@ -47,7 +47,7 @@ pub struct Args {
     pub prediction_cap_m: f64,
     /// A standing robot (stopped, waiting, at its goal) evades when a predicted region
     /// reaches it within this horizon (s, 0 to 10; 0: never).
-    #[arg(long, default_value_t = 0.4, value_parser = real(&ranges::EVADE_HORIZON_S), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.6, value_parser = real(&ranges::EVADE_HORIZON_S), allow_hyphen_values = true)]
     pub evade_horizon_s: f64,
     /// A standoff point keeps this much more than the clearance and the evasion reach from
     /// every obstacle (m, 0 to 5).
