@@ -12,8 +12,11 @@
 //! predicted gap is the largest — the fastest of equals. Slowing down is only done when it
 //! helps: an obstacle that closes in whatever the robot does is left to the planner, which
 //! makes a standing robot evade (stopping in its way would only wait for the contact).
-//! Turning in place is left alone (it moves no part of the disc). Pure: the caller passes
-//! the time.
+//! Turning in place is left alone (it moves no part of the disc), and a stop keeps the
+//! command's turn: a robot stopped on an arc that first swings it toward an obstacle turns
+//! in place toward its path until the arc leads away. (Stopping the turn too held a robot
+//! between two wandering obstacles on its evasive path until one reached it: trial 157 of
+//! paper-dynamic, tuning seeds.) Pure: the caller passes the time.
 //!
 //! **One margin rule with the planner.** Around an obstacle whose velocity estimate says it
 //! stands still, the layer's reach — robot radius + `margin` + `growth_cap`, 0.28 m by
@@ -154,14 +157,16 @@ impl SafetyLayer {
         if scale >= 1.0 || best <= full {
             return free;
         }
+        let stopped = scale == 0.0;
         Limited {
-            // The same curvature at the lower speed.
+            // The same curvature at the lower speed; a stop keeps the turn (see the module
+            // doc).
             twist: Twist {
                 v: cmd.v * scale,
-                w: cmd.w * scale,
+                w: if stopped { cmd.w } else { cmd.w * scale },
             },
             slowed: true,
-            stopped: scale == 0.0,
+            stopped,
         }
     }
 
@@ -240,6 +245,10 @@ mod tests {
         let touching = [MovingDisc::still(Disc::new(0.75, 0.0, 0.5))];
         let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &touching, 0.0, 0.0);
         assert!(l.stopped && l.twist.v == 0.0, "{l:?}");
+        // On an arc, the stop keeps the turn: the robot turns in place toward its path.
+        let arc = Twist { v: 0.5, w: 1.5 };
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), arc, &touching, 0.0, 0.0);
+        assert!(l.stopped && l.twist.v == 0.0 && l.twist.w == 1.5, "{l:?}");
     }
 
     #[test]
