@@ -87,9 +87,7 @@ pub struct ReplanConfig {
 
 impl Default for ReplanConfig {
     /// Bound model capped at 0.5 m, a time-aware horizon of 0.6 s (three periods of the
-    /// paper's 0.2 s) with 50 ms of latency, evasion over 0.4 s (tuned on trials 100-149 of
-    /// paper-dynamic, dyn-fast and dyn-crowded: 0.6 s drove 4 % farther, 0.3 s let the robot be
-    /// reached), the paper's DWMR (0.5 m/s,
+    /// paper's 0.2 s) with 50 ms of latency, evasion over 0.6 s, the paper's DWMR (0.5 m/s,
     /// 3 rad/s), standoff margin 0.1 m, motion margin 1.5 periods, early paths of 300
     /// evaluations, a 4 s look-ahead along directed obstacles' tracks.
     fn default() -> Self {
@@ -98,7 +96,7 @@ impl Default for ReplanConfig {
             cap: 0.5,
             horizon_s: 0.6,
             latency_s: 0.05,
-            evade_horizon_s: 0.4,
+            evade_horizon_s: 0.6,
             agility: Agility { v: 0.5, w: 3.0 },
             standoff_margin: 0.1,
             motion_periods: 1.5,
