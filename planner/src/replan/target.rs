@@ -25,6 +25,9 @@ const EVASION_DISTANCES: [f64; 5] = [0.25, 0.5, 0.75, 1.0, 1.5];
 const EVASION_REACH: f64 = EVASION_DISTANCES[EVASION_DISTANCES.len() - 1];
 /// Directions of the evasion candidates.
 const EVASION_DIRECTIONS: usize = 24;
+/// How much deeper (m) an evasive segment may go into an obstacle grown by the clearance that
+/// the robot already stands in (sideways along a corridor between two such obstacles).
+const DEEPER: f64 = 0.03;
 /// An evasion must improve the predicted clearance by at least this much (m) ...
 const EVASION_GAIN: f64 = 0.05;
 /// ... or, when a directed obstacle would run the robot over, how long it stays clear by
@@ -177,16 +180,18 @@ pub fn evasion(
     if stay_gap >= 0.0 && !run_over {
         return None;
     }
+    // A segment may not cross into an obstacle grown by the clearance, nor go deeper than
+    // [`DEEPER`] into one the robot already stands in. (Only moves straight away from such an
+    // obstacle used to pass: a robot squeezed between two had no move left but to stay,
+    // although the corridor between them led out — trial 17 of paper-dynamic.) The timed
+    // gaps of `judge` then rank what is left.
     let open = |q: Point2| {
         (bounds[0]..=bounds[1]).contains(&q.x)
             && (bounds[0]..=bounds[1]).contains(&q.y)
             && obstacles.iter().all(|m| {
                 let (c, r) = (m.disc.centre(), m.disc.r + clearance);
-                if p.dist(c) < r {
-                    (q.x - p.x) * (p.x - c.x) + (q.y - p.y) * (p.y - c.y) > 0.0
-                } else {
-                    segment_distance(p, q, c) >= r
-                }
+                let here = p.dist(c);
+                segment_distance(p, q, c) >= if here < r { here - DEEPER } else { r }
             })
     };
     // The safest candidate, unless several are safe over the whole hold: then the one
