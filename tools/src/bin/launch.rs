@@ -94,7 +94,7 @@ fn main() -> ExitCode {
     } else {
         refresh_daemons();
     }
-    let scenario_path = scenario_path.canonicalize().unwrap_or(scenario_path);
+    // The path as given (the daemons run in this working directory).
     let mut cfg = SystemConfig::new(
         scenario_path,
         args.namespace.as_deref().unwrap_or(&scenario.name),

@@ -158,7 +158,8 @@ fn main() -> ExitCode {
     } else {
         refresh_daemons();
     }
-    let path = path.canonicalize().unwrap_or(path);
+    // The path as given: the daemons run in this working directory, and their logs, which
+    // the soak writes beside its report, then carry no machine path.
     let namespace = args
         .namespace
         .clone()
