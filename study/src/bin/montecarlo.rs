@@ -114,9 +114,9 @@ struct Args {
     /// Dynamic: the daemon's standoff margin (m) [default: the daemon's].
     #[arg(long, value_parser = real(&range::STANDOFF_MARGIN_M), allow_hyphen_values = true)]
     standoff_margin_m: Option<f64>,
-    /// The trial drawn in the path and convergence figures.
-    #[arg(long, default_value_t = 0, value_parser = int::<usize>(&range::FIGURE_TRIAL))]
-    figure_trial: usize,
+    /// The trial drawn in the path and convergence figures [default: --first-trial].
+    #[arg(long, value_parser = int::<usize>(&range::FIGURE_TRIAL))]
+    figure_trial: Option<usize>,
 }
 
 fn main() -> ExitCode {
@@ -219,7 +219,7 @@ fn config(a: &Args) -> Result<StudyConfig, String> {
             ..dynamic_defaults(a)
         },
         jobs,
-        figure_trial: a.figure_trial,
+        figure_trial: a.figure_trial.unwrap_or(a.first_trial),
     };
     cfg.validate().map_err(|e| e.to_string())?;
     Ok(cfg)
