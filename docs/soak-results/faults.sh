@@ -4,7 +4,7 @@
 # kill/restart cycles' iceoryx2 entries), one JSON file per test, from the README's fault
 # tests themselves (`tests/e2e/faults.rs`, `REPLAN_FIGURES_DIR`). About 3 minutes; run on a
 # quiet machine (the figures are wall-clock times).
-set -eu
+set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release --bins
 out=docs/soak-results/faults

@@ -2,7 +2,7 @@
 # Regenerates docs/soak-results/hop/: one IPC hop measured alone (`hop`, nothing else of the
 # system running), for the three message types, with the receiver asleep (waitset, the
 # daemons' case) and busy-polling (spin), as JSON (`--json`). About 3 minutes; run on a quiet machine.
-set -eu
+set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release --bin hop
 out=docs/soak-results/hop
