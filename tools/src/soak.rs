@@ -35,12 +35,15 @@ use report::{
 };
 pub use report::{Report, Thresholds};
 use shm::Census;
-use trips::{Action, Trips};
+use trips::{Action, GoalRadii, Trips};
 
 /// Messages are put in publish order after this hold-back (ns), so a late one still fits.
 const HOLD_BACK_NS: u64 = 1_000_000_000;
 /// The observer's tick.
 const TICK: Duration = Duration::from_millis(100);
+/// The clearance the planner daemon plans with when the soak gives it no `--clearance`
+/// (`planner_daemon::flags::ROBOT_CLEARANCE`, m): a goal nearer an obstacle is covered.
+pub const PLANNER_CLEARANCE_M: f64 = 0.3;
 
 /// How to soak.
 #[derive(Debug, Clone)]
@@ -63,6 +66,9 @@ pub struct SoakConfig {
     pub sample_every: Duration,
     /// A trip taking longer than this is abandoned (the robot is sent back).
     pub trip_timeout: Duration,
+    /// The radii an abandoned trip's goal is explained with (robot-sim's robot radius, the
+    /// planner's clearance).
+    pub goal_radii: GoalRadii,
     /// The prefix is the soak's own: remove its leftover files after the run.
     pub own_prefix: bool,
     /// The roots of the iceoryx2 file census.
@@ -84,6 +90,10 @@ impl SoakConfig {
             live_every: Some(Duration::from_secs(5)),
             sample_every: Duration::from_secs(2),
             trip_timeout: Duration::from_secs(120),
+            goal_radii: GoalRadii {
+                robot: robot_sim::SimParams::default().robot_radius,
+                clearance: PLANNER_CLEARANCE_M,
+            },
             own_prefix: false,
             shm_roots: shm::default_roots(),
             record: None,
@@ -211,7 +221,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
     let mut soak = Soak {
         started: Instant::now(),
         figures: Figures::new(origin_ns, bin_ns),
-        trips: Trips::new(cfg.trip_timeout.as_nanos() as u64),
+        trips: Trips::new(cfg.trip_timeout.as_nanos() as u64, cfg.goal_radii),
         pids: system.procs.iter().map(crate::proc::Proc::pid).collect(),
         usage: vec![Usage::default(); system.procs.len()],
         observer: Usage::default(),
@@ -254,6 +264,9 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
             return ControlFlow::Break(());
         }
         soak.take_messages(rec, now.saturating_sub(HOLD_BACK_NS));
+        if let Some(snap) = &rec.last_snapshot {
+            soak.trips.watch(snap.moving().map(|m| m.disc), now);
+        }
         if let Action::Send(goal) = soak.trips.tick(rec.last_state.as_ref(), now)
             && let Ok(seq) = control.send_goal(goal)
         {
@@ -481,4 +494,24 @@ pub fn loadavg_1m() -> f64 {
         .ok()
         .and_then(|s| s.split_whitespace().next()?.parse().ok())
         .unwrap_or(f64::NAN)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_goal_is_watched_with_the_planner_daemons_default_clearance() {
+        assert_eq!(
+            super::PLANNER_CLEARANCE_M,
+            planner_daemon::flags::ROBOT_CLEARANCE
+        );
+        assert_eq!(
+            super::SoakConfig::new(
+                crate::system::SystemConfig::new("x.toml".into(), "ns"),
+                std::time::Duration::from_secs(1)
+            )
+            .goal_radii
+            .robot,
+            robot_sim::SimParams::default().robot_radius
+        );
+    }
 }
