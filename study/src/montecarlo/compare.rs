@@ -175,13 +175,15 @@ pub fn table3_paragraph(r: &ModeResult, s: &ModeStats, trials: usize) -> String 
             .iter()
             .filter(|a| a.reached_fraction < 1.0)
             .map(|a| {
-                let d: Vec<f64> = r
-                    .of(a.contender)
-                    .filter(|x| x.reached == Some(false))
-                    .filter_map(|x| x.goal_distance)
-                    .collect();
+                let unreached = || r.of(a.contender).filter(|x| x.reached == Some(false));
+                let d: Vec<f64> = unreached().filter_map(|x| x.goal_distance).collect();
+                // The goal under an obstacle's clearance for at least half the trial.
+                let covered = unreached()
+                    .filter(|x| x.goal_covered_s.is_some_and(|c| c >= 0.5 * x.duration))
+                    .count();
                 format!(
-                    "{} {} of {trials} (median final distance to the goal {:.2} m)",
+                    "{} {} of {trials} (median final distance to the goal {:.2} m; the goal covered for at least \
+                     half the trial in {covered})",
                     a.contender,
                     d.len(),
                     crate::stats::Summary::of(&d).median

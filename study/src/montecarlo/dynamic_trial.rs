@@ -6,7 +6,11 @@
 //! the simulator's [`Sim`] (follower, stop rules, collisions on the ground truth for a disc of
 //! the robot's radius), on a simulated clock of `dt` ticks. Nothing reads the wall clock for a
 //! decision (only `elapsed_ms` is measured, for the record). A trial ends when the simulator
-//! reports the goal reached, or unreached at the time limit. Periods are whole ticks.
+//! reports the goal reached, or unreached at the time limit. Periods are whole ticks. Every
+//! tick the goal is also checked against the ground truth: how long it lay within the
+//! planner's clearance of an obstacle (covered: the planner stands off) and within the
+//! robot's radius (blocked: no robot could stand there), so an unreached trial says whether
+//! the goal could have been reached at all.
 
 use ipc_types::{Point2, Pose2};
 use obstacle_feed::{Dynamics, ObstacleField};
@@ -88,6 +92,8 @@ pub fn run_dynamic(
     let (mut replans, mut evals, mut iterations) = (0u64, 0u64, 0u64);
     let mut elapsed_ms = 0.0;
     let mut first: Option<FirstPlan> = None;
+    // Ticks that end with the goal within the clearance / the robot's radius of an obstacle.
+    let (mut covered_ticks, mut blocked_ticks) = (0u64, 0u64);
     while run.ticks() < max_ticks && run.sim().motion() != Motion::Reached {
         if let Some(cycle) = run.step() {
             replans += 1;
@@ -112,6 +118,11 @@ pub fn run_dynamic(
         if let Some(t) = trajectory.as_mut() {
             t.push(run.sim().truth().position());
         }
+        let gap = (run.field().current().iter())
+            .map(|d| goal.dist(d.centre()) - d.r)
+            .fold(f64::INFINITY, f64::min);
+        covered_ticks += u64::from(gap < params.clearance);
+        blocked_ticks += u64::from(gap < params.robot_radius);
     }
     let reached = run.sim().motion() == Motion::Reached;
     // The tick that reached the goal moved the robot there: it counts.
@@ -145,6 +156,8 @@ pub fn run_dynamic(
         collisions,
         reached: Some(reached),
         goal_distance: Some(end.dist(goal)),
+        goal_covered_s: Some(covered_ticks as f64 * params.dt),
+        goal_blocked_s: Some(blocked_ticks as f64 * params.dt),
         replans,
         evals,
         iterations,

@@ -11,7 +11,7 @@ use ipc_types::{Disc, Point2};
 use super::config::{Contender, Mode};
 
 /// The columns of `trials.csv`, in order.
-pub const CSV_COLUMNS: [&str; 25] = [
+pub const CSV_COLUMNS: [&str; 27] = [
     "mode",
     "algorithm",
     "variant",
@@ -30,6 +30,8 @@ pub const CSV_COLUMNS: [&str; 25] = [
     "collisions",
     "reached",
     "goal_distance",
+    "goal_covered_s",
+    "goal_blocked_s",
     "replans",
     "evals",
     "iterations",
@@ -78,6 +80,13 @@ pub struct TrialRecord {
     pub reached: Option<bool>,
     /// Dynamic: distance from the robot's final position to the goal (m); `None` in static mode.
     pub goal_distance: Option<f64>,
+    /// Dynamic mode: simulated time in which the goal lay within the planner's clearance of
+    /// an obstacle (the ground truth, checked every tick; the planner waits at a standoff
+    /// then) (s).
+    pub goal_covered_s: Option<f64>,
+    /// Dynamic mode: simulated time in which the goal lay within the robot's radius of an
+    /// obstacle: no robot could have stood there (s).
+    pub goal_blocked_s: Option<f64>,
     /// Planning calls (1 in static mode).
     pub replans: u64,
     /// Objective evaluations over all planning calls.
@@ -162,6 +171,10 @@ pub fn to_csv(records: &[TrialRecord]) -> String {
         }
         out.push(',');
         opt(&mut out, r.goal_distance);
+        out.push(',');
+        opt(&mut out, r.goal_covered_s);
+        out.push(',');
+        opt(&mut out, r.goal_blocked_s);
         let _ = write!(out, ",{},{},{},", r.replans, r.evals, r.iterations);
         num(&mut out, r.elapsed_ms);
         out.push(',');
@@ -198,6 +211,8 @@ mod tests {
             collisions: 1,
             reached: None,
             goal_distance: None,
+            goal_covered_s: None,
+            goal_blocked_s: None,
             replans: 1,
             evals: 40_000,
             iterations: 200,
@@ -213,7 +228,7 @@ mod tests {
         assert_eq!(fields.len(), CSV_COLUMNS.len());
         assert_eq!(
             lines[1],
-            "static,woa,paper,3,3,0.5,2,6,-1.25,8,16.5,8,true,false,-0.001,1,,,1,40000,200,99.5,,,"
+            "static,woa,paper,3,3,0.5,2,6,-1.25,8,16.5,8,true,false,-0.001,1,,,,,1,40000,200,99.5,,,"
         );
     }
 }

@@ -90,6 +90,8 @@ pub fn run_static(
         collisions: obstacles_entered(&plan.waypoints, &scn.obstacles, clearance),
         reached: None,
         goal_distance: None,
+        goal_covered_s: None,
+        goal_blocked_s: None,
         replans: 1,
         evals: plan.evals,
         iterations: plan.iterations as u64,
