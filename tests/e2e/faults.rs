@@ -239,22 +239,6 @@ fn kill_9_of_each_daemon_stops_the_robot_and_the_restarted_daemon_rejoins() {
             k.rejoin_s
         );
     }
-    crate::support::write_figures(
-        "kill_9_of_each_daemon",
-        serde_json::json!(
-            kills
-                .iter()
-                .map(|k| serde_json::json!({
-                    "daemon": NAMES[k.daemon],
-                    "robot_stopped_after_s": k.stop_s,
-                    "last_path_age_at_stop_s": k.path_age_s,
-                    "paths_published_while_down": k.paths_while_down,
-                    "restarted_daemon_ready_s": k.ready_s,
-                    "robot_following_again_after_restart_s": k.rejoin_s,
-                }))
-                .collect::<Vec<_>>()
-        ),
-    );
     assert_eq!(run.reason, "reached", "kills so far: {kills:?}");
     assert_eq!(kills.len(), 3);
     for k in &kills {
@@ -278,6 +262,23 @@ fn kill_9_of_each_daemon_stops_the_robot_and_the_restarted_daemon_rejoins() {
     let state = run.record.last_state.expect("a robot state");
     assert_eq!(state.collisions, 0, "ground-truth collisions");
     assert_eq!(run.record.rejected, 0, "invalid messages on the topics");
+    // Only the figures of a run that passed are written.
+    crate::support::write_figures(
+        "kill_9_of_each_daemon",
+        serde_json::json!(
+            kills
+                .iter()
+                .map(|k| serde_json::json!({
+                    "daemon": NAMES[k.daemon],
+                    "robot_stopped_after_s": k.stop_s,
+                    "last_path_age_at_stop_s": k.path_age_s,
+                    "paths_published_while_down": k.paths_while_down,
+                    "restarted_daemon_ready_s": k.ready_s,
+                    "robot_following_again_after_restart_s": k.rejoin_s,
+                }))
+                .collect::<Vec<_>>()
+        ),
+    );
 }
 
 enum PauseStep {
@@ -388,14 +389,6 @@ fn paused_feed_marks_the_path_stale_stops_the_robot_and_both_recover() {
     for (what, s) in &figures {
         println!("FIGURE feed paused for {pause:?}: {what} {s:.3} s");
     }
-    crate::support::write_figures(
-        "paused_feed",
-        serde_json::json!({
-            "pause_s": pause.as_secs_f64(),
-            "after_s": figures.iter().map(|(what, s)| (what.to_string(), serde_json::json!(*s)))
-                .collect::<serde_json::Map<String, serde_json::Value>>(),
-        }),
-    );
     assert_eq!(run.reason, "reached", "figures so far: {figures:?}");
     let stopped = figures[1].1;
     assert!(
@@ -408,6 +401,15 @@ fn paused_feed_marks_the_path_stale_stops_the_robot_and_both_recover() {
     assert_eq!(count("no obstacle snapshot in time"), 1, "{planner:?}");
     assert_eq!(count("obstacle snapshots are back"), 1, "{planner:?}");
     assert_eq!(run.record.rejected, 0);
+    // Only the figures of a run that passed are written.
+    crate::support::write_figures(
+        "paused_feed",
+        serde_json::json!({
+            "pause_s": pause.as_secs_f64(),
+            "after_s": figures.iter().map(|(what, s)| (what.to_string(), serde_json::json!(*s)))
+                .collect::<serde_json::Map<String, serde_json::Value>>(),
+        }),
+    );
 }
 
 /// Cycles of SIGKILL and restart, rotating over the three daemons.
@@ -470,15 +472,6 @@ fn kill_restart_cycles_leave_no_growing_set_of_shared_memory_files() {
         counts.len(),
         left.len()
     );
-    crate::support::write_figures(
-        "kill_restart_cycles",
-        serde_json::json!({
-            "cycles": counts.len(),
-            "iceoryx2_entries_after_each_cycle": counts,
-            "left_after_final_sigterm": left.len(),
-            "mean_restart_to_first_message_s": mean_cycle_s,
-        }),
-    );
     assert_eq!(run.reason, "done", "counts so far: {counts:?}");
     // The count jitters by a few entries with the timing of the dead node's cleanup (a
     // restarted node's files present or not yet, 113-116 here); a leak grows it by at least
@@ -502,6 +495,16 @@ fn kill_restart_cycles_leave_no_growing_set_of_shared_memory_files() {
         .filter(|f| !f.ends_with(".global_mgmt"))
         .collect();
     assert!(stray.is_empty(), "left behind: {stray:?}");
+    // Only the figures of a run that passed are written.
+    crate::support::write_figures(
+        "kill_restart_cycles",
+        serde_json::json!({
+            "cycles": counts.len(),
+            "iceoryx2_entries_after_each_cycle": counts,
+            "left_after_final_sigterm": left.len(),
+            "mean_restart_to_first_message_s": mean_cycle_s,
+        }),
+    );
 }
 
 /// True while `pid` exists and is not a zombie.
@@ -549,12 +552,13 @@ fn killed_launch_leaves_no_daemons_behind() {
     }
     let gone_s = secs(kill_ns, now_ns());
     println!("FIGURE kill -9 launch: its 3 daemons gone {gone_s:.3} s later");
-    crate::support::write_figures(
-        "killed_launch",
-        serde_json::json!({ "daemons_gone_after_s": gone_s, "left_running": left.len() }),
-    );
     assert!(
         left.is_empty(),
         "daemons still running after launch died: {left:?}"
+    );
+    // Only the figures of a run that passed are written.
+    crate::support::write_figures(
+        "killed_launch",
+        serde_json::json!({ "daemons_gone_after_s": gone_s, "left_running": left.len() }),
     );
 }
