@@ -19,7 +19,7 @@
 //! | 64 | `length_m` | `double` | polyline length, m |
 //! | 72 | `duration_s` | `double` | travel time (SPEC §3), s |
 //! | 80 | `min_clearance_m` | `double` | smallest clearance to the *inflated* obstacles, m (< 0: penetrates) |
-//! | 88 | `planning_ns`, `budget_ns` | `uint64_t` ×2 | time spent planning / the budget, ns |
+//! | 88 | `planning_ns`, `budget_ns` | `uint64_t` ×2 | time from the snapshot's acceptance to the path (the cycle's decision and planning) / the budget, ns |
 //! | 104 | `evals`, `iterations` | `uint64_t` ×2 | objective evaluations / optimizer iterations |
 //! | 120 | `status` | `uint32_t` | [`PATH_OK`] 0, [`PATH_UNSAFE`] 1, [`PATH_NO_PATH`] 2, [`PATH_STALE`] 3, [`PATH_STANDOFF`] 4, [`PATH_EVADE`] 5 |
 //! | 124 | `algorithm` | `uint32_t` | `ALGORITHM_*` code, see [`algorithm_name`] |
@@ -184,7 +184,8 @@ pub struct PlannedPath {
     pub duration_s: f64,
     /// Smallest clearance to the inflated obstacles (m).
     pub min_clearance_m: f64,
-    /// Time spent planning (ns).
+    /// Time from the planner's acceptance of the snapshot to this path (ns): the cycle's
+    /// decision (standoff and evasion searches) and its planning call, on one clock.
     pub planning_ns: u64,
     /// Planning budget (ns).
     pub budget_ns: u64,

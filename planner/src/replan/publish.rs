@@ -65,7 +65,8 @@ pub struct Provenance {
 /// How long the planning call took and what it was allowed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Timing {
-    /// Measured around the planning call (ns).
+    /// The cycle's clock at the end of the planning call: from the snapshot's acceptance,
+    /// the decision included (ns).
     pub planning_ns: u64,
     /// The time budget (ns).
     pub budget_ns: u64,
