@@ -89,6 +89,28 @@ fn small_run_writes_consistent_files_and_does_not_depend_on_jobs() {
     let col = |name: &str| CSV_COLUMNS.iter().position(|c| *c == name).unwrap();
     let rows: Vec<Vec<&str>> = lines[1..].iter().map(|l| l.split(',').collect()).collect();
     assert!(rows.iter().all(|r| r.len() == CSV_COLUMNS.len()));
+    // A dynamic row's parts add up: the distances by path status make at most the length
+    // driven, and the goal was blocked (within the robot's radius of an obstacle) no longer
+    // than it was covered (within the larger clearance), and neither longer than the trial.
+    // Static rows leave these fields empty.
+    let num = |r: &Vec<&str>, name: &str| r[col(name)].parse::<f64>().ok();
+    for r in &rows {
+        let parts = ["driven_ok", "driven_standoff", "driven_evade"].map(|c| num(r, c));
+        let cover = [num(r, "goal_blocked_s"), num(r, "goal_covered_s")];
+        if r[col("mode")] == "static" {
+            assert!(parts.iter().chain(&cover).all(Option::is_none), "{r:?}");
+            continue;
+        }
+        let [ok, standoff, evade] = parts.map(|v| v.expect("dynamic rows have the split"));
+        let [blocked, covered] = cover.map(|v| v.expect("dynamic rows have the cover"));
+        let (length, duration) = (num(r, "length").unwrap(), num(r, "duration").unwrap());
+        assert!(ok >= 0.0 && standoff >= 0.0 && evade >= 0.0, "{r:?}");
+        assert!(ok + standoff + evade <= length + 1e-9, "{r:?}");
+        assert!(
+            0.0 <= blocked && blocked <= covered && covered <= duration + 1e-9,
+            "{r:?}"
+        );
+    }
 
     // summary.json: the shape; the hybrid's mean is the mean of its rows.
     let summary: Value =

@@ -12,6 +12,7 @@ use planner::optim::Algorithm;
 
 use super::config::{Contender, Mode};
 use super::paper::{self, PaperRow};
+use super::record::TrialRecord;
 use super::report::{improvement, mean_duration, mean_length, p_fmt, strongest};
 use super::runner::ModeResult;
 use super::summary::{AlgorithmStats, ModeStats};
@@ -195,6 +196,21 @@ pub fn table3_paragraph(r: &ModeResult, s: &ModeStats, trials: usize) -> String 
                 t,
                 "Trials that did not reach the goal within the time limit (their duration is the limit): {}. ",
                 stalled.join(", ")
+            );
+        }
+        let rows: Vec<&TrialRecord> = r.of(Contender::Refined).collect();
+        if !rows.is_empty() {
+            let mean = |f: fn(&TrialRecord) -> Option<f64>| {
+                rows.iter().filter_map(|x| f(x)).sum::<f64>() / rows.len() as f64
+            };
+            let _ = write!(
+                t,
+                "Where the refined hybrid's robot drove its {:.2} m on average: {:.2} m along OK paths, {:.2} m \
+                 evading, {:.2} m to standoff points (`trials.csv`: `driven_ok`, `driven_evade`, `driven_standoff`). ",
+                mean(|x| Some(x.length)),
+                mean(|x| x.driven_ok),
+                mean(|x| x.driven_evade),
+                mean(|x| x.driven_standoff)
             );
         }
     }

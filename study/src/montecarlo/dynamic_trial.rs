@@ -10,9 +10,10 @@
 //! tick the goal is also checked against the ground truth: how long it lay within the
 //! planner's clearance of an obstacle (covered: the planner stands off) and within the
 //! robot's radius (blocked: no robot could stand there), so an unreached trial says whether
-//! the goal could have been reached at all.
+//! the goal could have been reached at all; and the distance driven is split by the status of
+//! the path the robot followed (OK, standoff, evasion), so the length says where it went.
 
-use ipc_types::{Point2, Pose2};
+use ipc_types::{PATH_EVADE, PATH_OK, PATH_STANDOFF, Point2, Pose2};
 use obstacle_feed::{Dynamics, ObstacleField};
 use planner::PlanError;
 use planner::replan::Replanner;
@@ -94,6 +95,8 @@ pub fn run_dynamic(
     let mut first: Option<FirstPlan> = None;
     // Ticks that end with the goal within the clearance / the robot's radius of an obstacle.
     let (mut covered_ticks, mut blocked_ticks) = (0u64, 0u64);
+    // Distance driven on OK, STANDOFF, EVADE and other paths (m).
+    let (mut driven_by, mut driven_before) = ([0.0f64; 4], 0.0);
     while run.ticks() < max_ticks && run.sim().motion() != Motion::Reached {
         if let Some(cycle) = run.step() {
             replans += 1;
@@ -118,6 +121,16 @@ pub fn run_dynamic(
         if let Some(t) = trajectory.as_mut() {
             t.push(run.sim().truth().position());
         }
+        // The tick's distance, by the status of the path followed on it.
+        let driven_now = run.sim().distance();
+        let slot = match run.sim().path().map(|p| p.status) {
+            Some(PATH_OK) => 0,
+            Some(PATH_STANDOFF) => 1,
+            Some(PATH_EVADE) => 2,
+            _ => 3,
+        };
+        driven_by[slot] += driven_now - driven_before;
+        driven_before = driven_now;
         let gap = (run.field().current().iter())
             .map(|d| goal.dist(d.centre()) - d.r)
             .fold(f64::INFINITY, f64::min);
@@ -158,6 +171,9 @@ pub fn run_dynamic(
         goal_distance: Some(end.dist(goal)),
         goal_covered_s: Some(covered_ticks as f64 * params.dt),
         goal_blocked_s: Some(blocked_ticks as f64 * params.dt),
+        driven_ok: Some(driven_by[0]),
+        driven_standoff: Some(driven_by[1]),
+        driven_evade: Some(driven_by[2]),
         replans,
         evals,
         iterations,

@@ -11,7 +11,7 @@ use ipc_types::{Disc, Point2};
 use super::config::{Contender, Mode};
 
 /// The columns of `trials.csv`, in order.
-pub const CSV_COLUMNS: [&str; 27] = [
+pub const CSV_COLUMNS: [&str; 30] = [
     "mode",
     "algorithm",
     "variant",
@@ -32,6 +32,9 @@ pub const CSV_COLUMNS: [&str; 27] = [
     "goal_distance",
     "goal_covered_s",
     "goal_blocked_s",
+    "driven_ok",
+    "driven_standoff",
+    "driven_evade",
     "replans",
     "evals",
     "iterations",
@@ -87,6 +90,13 @@ pub struct TrialRecord {
     /// Dynamic mode: simulated time in which the goal lay within the robot's radius of an
     /// obstacle: no robot could have stood there (s).
     pub goal_blocked_s: Option<f64>,
+    /// Dynamic mode: of `length`, the distance driven along `PATH_OK` paths (m).
+    pub driven_ok: Option<f64>,
+    /// Dynamic mode: of `length`, the distance driven along `PATH_STANDOFF` paths (m).
+    pub driven_standoff: Option<f64>,
+    /// Dynamic mode: of `length`, the distance driven along `PATH_EVADE` paths (m); the rest
+    /// of `length` was driven along other paths (stopping on an unsafe or stale one).
+    pub driven_evade: Option<f64>,
     /// Planning calls (1 in static mode).
     pub replans: u64,
     /// Objective evaluations over all planning calls.
@@ -175,6 +185,10 @@ pub fn to_csv(records: &[TrialRecord]) -> String {
         opt(&mut out, r.goal_covered_s);
         out.push(',');
         opt(&mut out, r.goal_blocked_s);
+        for v in [r.driven_ok, r.driven_standoff, r.driven_evade] {
+            out.push(',');
+            opt(&mut out, v);
+        }
         let _ = write!(out, ",{},{},{},", r.replans, r.evals, r.iterations);
         num(&mut out, r.elapsed_ms);
         out.push(',');
@@ -213,6 +227,9 @@ mod tests {
             goal_distance: None,
             goal_covered_s: None,
             goal_blocked_s: None,
+            driven_ok: None,
+            driven_standoff: None,
+            driven_evade: None,
             replans: 1,
             evals: 40_000,
             iterations: 200,
@@ -228,7 +245,7 @@ mod tests {
         assert_eq!(fields.len(), CSV_COLUMNS.len());
         assert_eq!(
             lines[1],
-            "static,woa,paper,3,3,0.5,2,6,-1.25,8,16.5,8,true,false,-0.001,1,,,,,1,40000,200,99.5,,,"
+            "static,woa,paper,3,3,0.5,2,6,-1.25,8,16.5,8,true,false,-0.001,1,,,,,,,,1,40000,200,99.5,,,"
         );
     }
 }
