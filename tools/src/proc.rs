@@ -73,6 +73,12 @@ pub fn refresh_daemons_and_bridge() {
 
 /// `cargo build --bins` of the packages of `bins`, in the profile of `dir`; nothing outside
 /// cargo (`CARGO` unset).
+///
+/// A test harness (its executable lives in `deps/`) builds the workspace's binaries and tests
+/// instead (`--workspace --bins --tests`): that resolves every dependency's features as
+/// `cargo test --workspace` did, so only the missing binaries compile. With `-p` and no
+/// tests the dev-dependencies' features drop out, and a clean clone recompiled 48 crates
+/// (2 min 17 s on the 2-core machine) inside the end-to-end run.
 fn build(dir: &Path, bins: &[(&str, &str)]) {
     let Some(cargo) = std::env::var_os("CARGO") else {
         return;
@@ -82,12 +88,24 @@ fn build(dir: &Path, bins: &[(&str, &str)]) {
     if dir.ends_with("release") {
         cmd.arg("--release");
     }
-    let mut packages: Vec<&str> = bins.iter().map(|(_, p)| *p).collect();
-    packages.dedup();
-    for pkg in packages {
-        cmd.args(["-p", pkg]);
+    if under_test_harness() {
+        cmd.args(["--workspace", "--tests"]);
+    } else {
+        let mut packages: Vec<&str> = bins.iter().map(|(_, p)| *p).collect();
+        packages.dedup();
+        for pkg in packages {
+            cmd.args(["-p", pkg]);
+        }
     }
     let _ = cmd.status();
+}
+
+/// True when the running executable is a test harness (cargo puts those in `deps/`).
+fn under_test_harness() -> bool {
+    std::env::current_exe()
+        .ok()
+        .and_then(|exe| exe.parent().map(|d| d.ends_with("deps")))
+        .unwrap_or(false)
 }
 
 /// Captured output lines of a child, shared with the reader threads.
