@@ -111,6 +111,8 @@ struct Soak {
     started: Instant,
     figures: Figures,
     trips: Trips,
+    /// The newest snapshot's discs, for [`Trips::watch`] (reused every tick).
+    discs: Vec<ipc_types::Disc>,
     pids: Vec<u32>,
     usage: Vec<Usage>,
     observer: Usage,
@@ -222,6 +224,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
         started: Instant::now(),
         figures: Figures::new(origin_ns, bin_ns),
         trips: Trips::new(cfg.trip_timeout.as_nanos() as u64, cfg.goal_radii),
+        discs: Vec::new(),
         pids: system.procs.iter().map(crate::proc::Proc::pid).collect(),
         usage: vec![Usage::default(); system.procs.len()],
         observer: Usage::default(),
@@ -265,7 +268,9 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
         }
         soak.take_messages(rec, now.saturating_sub(HOLD_BACK_NS));
         if let Some(snap) = &rec.last_snapshot {
-            soak.trips.watch(snap.moving().map(|m| m.disc), now);
+            soak.discs.clear();
+            soak.discs.extend(snap.moving().map(|m| m.disc));
+            soak.trips.watch(&soak.discs, now);
         }
         if let Action::Send(goal) = soak.trips.tick(rec.last_state.as_ref(), now)
             && let Ok(seq) = control.send_goal(goal)

@@ -95,8 +95,9 @@ pub fn run_dynamic(
     let mut first: Option<FirstPlan> = None;
     // Ticks that end with the goal within the clearance / the robot's radius of an obstacle.
     let (mut covered_ticks, mut blocked_ticks) = (0u64, 0u64);
-    // Distance driven on OK, STANDOFF, EVADE and other paths (m).
-    let (mut driven_by, mut driven_before) = ([0.0f64; 4], 0.0);
+    let goal_pose = Pose2::new(goal.x, goal.y, 0.0);
+    // Distance driven along OK, STANDOFF and EVADE paths (m).
+    let (mut driven_by, mut driven_before) = ([0.0f64; 3], 0.0);
     while run.ticks() < max_ticks && run.sim().motion() != Motion::Reached {
         if let Some(cycle) = run.step() {
             replans += 1;
@@ -124,16 +125,16 @@ pub fn run_dynamic(
         // The tick's distance, by the status of the path followed on it.
         let driven_now = run.sim().distance();
         let slot = match run.sim().path().map(|p| p.status) {
-            Some(PATH_OK) => 0,
-            Some(PATH_STANDOFF) => 1,
-            Some(PATH_EVADE) => 2,
-            _ => 3,
+            Some(PATH_OK) => Some(0),
+            Some(PATH_STANDOFF) => Some(1),
+            Some(PATH_EVADE) => Some(2),
+            _ => None,
         };
-        driven_by[slot] += driven_now - driven_before;
+        if let Some(i) = slot {
+            driven_by[i] += driven_now - driven_before;
+        }
         driven_before = driven_now;
-        let gap = (run.field().current().iter())
-            .map(|d| goal.dist(d.centre()) - d.r)
-            .fold(f64::INFINITY, f64::min);
+        let gap = robot_sim::clearance(goal_pose, run.field().current(), 0.0);
         covered_ticks += u64::from(gap < params.clearance);
         blocked_ticks += u64::from(gap < params.robot_radius);
     }

@@ -10,7 +10,7 @@
 //! stand there: *blocked*) or by the planner's clearance (the planner waits at a standoff
 //! then: *covered*), and the longest stretch in which it was free of both.
 
-use ipc_types::{Disc, Point2, ROBOT_REACHED, RobotState};
+use ipc_types::{Disc, Point2, Pose2, ROBOT_REACHED, RobotState};
 use serde::Serialize;
 
 /// A goal not acknowledged by the simulator (its `goal_seq` in the robot state) within this
@@ -152,15 +152,12 @@ impl Trips {
     /// Looks at the obstacles now (the ground truth) against the current trip's goal; call it
     /// before [`Trips::tick`] on every tick. Each stretch between two calls counts as the
     /// state the goal was in at its start.
-    pub fn watch(&mut self, obstacles: impl IntoIterator<Item = Disc>, now_ns: u64) {
+    pub fn watch(&mut self, obstacles: &[Disc], now_ns: u64) {
         let Some(goal) = self.goal else { return };
         if self.awaiting.is_some() {
             return;
         }
-        let gap = obstacles
-            .into_iter()
-            .map(|d| goal.dist(d.centre()) - d.r)
-            .fold(f64::INFINITY, f64::min);
+        let gap = robot_sim::clearance(Pose2::new(goal.x, goal.y, 0.0), obstacles, 0.0);
         let w = &mut self.watch;
         w.advance(now_ns);
         let free = gap >= self.radii.clearance;
@@ -367,12 +364,12 @@ mod tests {
         let mut t = Trips::new(100 * S, RADII);
         // The goal B with an obstacle of radius 1 at distance d from it: gap d - 1.
         let at = |d: f64| [Disc::new(B.x + d, B.y, 1.0)];
-        t.watch(at(1.0), 0); // before the first state: no trip, nothing counted
+        t.watch(&at(1.0), 0); // before the first state: no trip, nothing counted
         t.tick(Some(&state(-4.0, -2.0, B, 0, false)), 0);
-        t.watch(at(2.0), 0); // free for 10 s
-        t.watch(at(1.25), 10 * S); // covered (gap 0.25 < 0.3) for 20 s
-        t.watch(at(1.1), 30 * S); // blocked (gap 0.1 < 0.2) for 40 s
-        t.watch(at(1.5), 70 * S); // free for the last 30 s
+        t.watch(&at(2.0), 0); // free for 10 s
+        t.watch(&at(1.25), 10 * S); // covered (gap 0.25 < 0.3) for 20 s
+        t.watch(&at(1.1), 30 * S); // blocked (gap 0.1 < 0.2) for 40 s
+        t.watch(&at(1.5), 70 * S); // free for the last 30 s
         t.tick(Some(&state(0.0, 1.0, B, 0, false)), 70 * S);
         let a = t.tick(Some(&state(0.0, 1.0, B, 0, false)), 100 * S);
         assert_eq!(a, Action::Send(A));
@@ -387,9 +384,9 @@ mod tests {
         // The next trip (to A, once taken up) starts its own watch: while its goal is not
         // yet acknowledged nothing is counted.
         t.sent(A, 1, 100 * S);
-        t.watch([Disc::new(A.x, A.y, 1.0)], 100 * S);
+        t.watch(&[Disc::new(A.x, A.y, 1.0)], 100 * S);
         t.tick(Some(&state(0.0, 1.0, A, 1, false)), 101 * S);
-        t.watch([Disc::new(A.x, A.y, 1.0)], 101 * S);
+        t.watch(&[Disc::new(A.x, A.y, 1.0)], 101 * S);
         t.tick(Some(&state(0.0, 1.0, A, 1, false)), 201 * S);
         let trip = &t.stats().timed_out_trips[1];
         assert_eq!(trip.goal, [A.x, A.y]);
