@@ -41,9 +41,6 @@ use trips::{Action, GoalRadii, Trips};
 const HOLD_BACK_NS: u64 = 1_000_000_000;
 /// The observer's tick.
 const TICK: Duration = Duration::from_millis(100);
-/// The clearance the planner daemon plans with when the soak gives it no `--clearance`
-/// (`planner_daemon::flags::ROBOT_CLEARANCE`, m): a goal nearer an obstacle is covered.
-pub const PLANNER_CLEARANCE_M: f64 = 0.3;
 
 /// How to soak.
 #[derive(Debug, Clone)]
@@ -92,7 +89,8 @@ impl SoakConfig {
             trip_timeout: Duration::from_secs(120),
             goal_radii: GoalRadii {
                 robot: robot_sim::SimParams::default().robot_radius,
-                clearance: PLANNER_CLEARANCE_M,
+                // The soak starts the planner without `--clearance`: its default.
+                clearance: planner_daemon::flags::ROBOT_CLEARANCE,
             },
             own_prefix: false,
             shm_roots: shm::default_roots(),
@@ -499,24 +497,4 @@ pub fn loadavg_1m() -> f64 {
         .ok()
         .and_then(|s| s.split_whitespace().next()?.parse().ok())
         .unwrap_or(f64::NAN)
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn the_goal_is_watched_with_the_planner_daemons_default_clearance() {
-        assert_eq!(
-            super::PLANNER_CLEARANCE_M,
-            planner_daemon::flags::ROBOT_CLEARANCE
-        );
-        assert_eq!(
-            super::SoakConfig::new(
-                crate::system::SystemConfig::new("x.toml".into(), "ns"),
-                std::time::Duration::from_secs(1)
-            )
-            .goal_radii
-            .robot,
-            robot_sim::SimParams::default().robot_radius
-        );
-    }
 }
