@@ -17,12 +17,20 @@ pub const DAEMONS: [(&str, &str); 3] = [
 
 /// The folder of the running executable's profile (`target/<profile>`).
 pub fn profile_dir() -> PathBuf {
-    let exe = std::env::current_exe().unwrap_or_default();
-    let mut dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
-    if dir.ends_with("deps") {
+    let (mut dir, in_deps) = exe_dir();
+    if in_deps {
         dir.pop();
     }
     dir
+}
+
+/// The running executable's folder, and whether it is `deps/` (where cargo puts test
+/// harnesses).
+fn exe_dir() -> (PathBuf, bool) {
+    let exe = std::env::current_exe().unwrap_or_default();
+    let dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
+    let in_deps = dir.ends_with("deps");
+    (dir, in_deps)
 }
 
 /// Every binary of the workspace a tool or a test may start, and its package.
@@ -88,7 +96,8 @@ fn build(dir: &Path, bins: &[(&str, &str)]) {
     if dir.ends_with("release") {
         cmd.arg("--release");
     }
-    if under_test_harness() {
+    let (_, test_harness) = exe_dir();
+    if test_harness {
         cmd.args(["--workspace", "--tests"]);
     } else {
         let mut packages: Vec<&str> = bins.iter().map(|(_, p)| *p).collect();
@@ -98,14 +107,6 @@ fn build(dir: &Path, bins: &[(&str, &str)]) {
         }
     }
     let _ = cmd.status();
-}
-
-/// True when the running executable is a test harness (cargo puts those in `deps/`).
-fn under_test_harness() -> bool {
-    std::env::current_exe()
-        .ok()
-        .and_then(|exe| exe.parent().map(|d| d.ends_with("deps")))
-        .unwrap_or(false)
 }
 
 /// Captured output lines of a child, shared with the reader threads.

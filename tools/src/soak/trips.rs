@@ -232,7 +232,7 @@ impl Trips {
 
     /// The current trip, abandoned at `now_ns` with the robot at `here`, against the ground
     /// truth [`Trips::watch`] saw.
-    fn explain(&mut self, here: Point2, now_ns: u64) -> Option<TimedOutTrip> {
+    fn explain(&self, here: Point2, now_ns: u64) -> Option<TimedOutTrip> {
         let goal = self.goal?;
         let mut w = self.watch;
         w.advance(now_ns);
