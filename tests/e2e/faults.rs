@@ -262,7 +262,6 @@ fn kill_9_of_each_daemon_stops_the_robot_and_the_restarted_daemon_rejoins() {
     let state = run.record.last_state.expect("a robot state");
     assert_eq!(state.collisions, 0, "ground-truth collisions");
     assert_eq!(run.record.rejected, 0, "invalid messages on the topics");
-    // Only the figures of a run that passed are written.
     crate::support::write_figures(
         "kill_9_of_each_daemon",
         serde_json::json!(
@@ -401,7 +400,6 @@ fn paused_feed_marks_the_path_stale_stops_the_robot_and_both_recover() {
     assert_eq!(count("no obstacle snapshot in time"), 1, "{planner:?}");
     assert_eq!(count("obstacle snapshots are back"), 1, "{planner:?}");
     assert_eq!(run.record.rejected, 0);
-    // Only the figures of a run that passed are written.
     crate::support::write_figures(
         "paused_feed",
         serde_json::json!({
@@ -495,7 +493,6 @@ fn kill_restart_cycles_leave_no_growing_set_of_shared_memory_files() {
         .filter(|f| !f.ends_with(".global_mgmt"))
         .collect();
     assert!(stray.is_empty(), "left behind: {stray:?}");
-    // Only the figures of a run that passed are written.
     crate::support::write_figures(
         "kill_restart_cycles",
         serde_json::json!({
@@ -556,7 +553,6 @@ fn killed_launch_leaves_no_daemons_behind() {
         left.is_empty(),
         "daemons still running after launch died: {left:?}"
     );
-    // Only the figures of a run that passed are written.
     crate::support::write_figures(
         "killed_launch",
         serde_json::json!({ "daemons_gone_after_s": gone_s, "left_running": left.len() }),

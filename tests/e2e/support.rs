@@ -242,7 +242,8 @@ pub fn iox_entries(prefix: &str) -> Vec<String> {
 /// Writes the figures a test measured to `$REPLAN_FIGURES_DIR/<test>.json` when that variable
 /// is set (`docs/soak-results/faults.sh` sets it; the tests' `FIGURE` lines say the same in
 /// words). Without it nothing is written. A write error fails the test: a figures run that
-/// leaves no file must not pass silently.
+/// leaves no file must not pass silently. Call it after the test's assertions, so only the
+/// figures of a run that passed are written.
 pub fn write_figures(test: &str, figures: serde_json::Value) {
     let Some(dir) = std::env::var_os("REPLAN_FIGURES_DIR") else {
         return;
