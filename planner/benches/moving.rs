@@ -45,6 +45,7 @@ fn moving(c: &mut Criterion) {
         latency_s: 0.05,
         cap: 0.5,
         heading: 0.0,
+        weight: 1.0,
     };
     let still = problem(None);
     let timed = problem(Some(motion));

@@ -68,6 +68,9 @@ pub struct ReplanConfig {
     /// Time from a snapshot to the robot's start on the path planned on it (s): the
     /// planning budget of a time-budgeted daemon; what the study simulates.
     pub latency_s: f64,
+    /// How many times the predicted regions' extra violation counts in the cost, in
+    /// (0, 1] ([`crate::path::Motion::weight`]).
+    pub timed_weight: f64,
     /// A standing robot evades when a region reaches it within this horizon (s); 0: never.
     pub evade_horizon_s: f64,
     /// The robot's cruise speed and turn rate (evasion arrival times).
@@ -87,7 +90,7 @@ pub struct ReplanConfig {
 
 impl Default for ReplanConfig {
     /// Bound model capped at 0.5 m, a time-aware horizon of 0.6 s (three periods of the
-    /// paper's 0.2 s) with 50 ms of latency, evasion over 0.6 s, the paper's DWMR (0.5 m/s,
+    /// paper's 0.2 s) with 50 ms of latency weighted 0.3, evasion over 0.6 s, the paper's DWMR (0.5 m/s,
     /// 3 rad/s), standoff margin 0.1 m, motion margin 1.5 periods, early paths of 300
     /// evaluations, a 4 s look-ahead along directed obstacles' tracks.
     fn default() -> Self {
@@ -96,6 +99,7 @@ impl Default for ReplanConfig {
             cap: 0.5,
             horizon_s: 0.6,
             latency_s: 0.05,
+            timed_weight: 0.3,
             evade_horizon_s: 0.6,
             agility: Agility { v: 0.5, w: 3.0 },
             standoff_margin: 0.1,
@@ -367,6 +371,7 @@ impl Replanner {
             latency_s: self.cfg.latency_s,
             cap: self.cfg.cap,
             heading: self.pose().theta,
+            weight: self.cfg.timed_weight,
         })
     }
 

@@ -39,6 +39,7 @@ fn auto_handles_pass_a_slalom_that_three_cannot() {
         [-10.0, 10.0],
         PathParams::default(),
         3,
+        f64::INFINITY,
     )
     .expect("a fit exists");
     assert!(p.params().handles > 3, "{}", p.params().handles);
@@ -152,7 +153,7 @@ proptest! {
         prop_assert_eq!(plan.shortfall.is_none(), clear);
         let fallback = construct(
             &mut planner::exact::ExactSolver::default(),
-            &world, &w.obstacles, [-10.0, 10.0], params, params.handles,
+            &world, &w.obstacles, [-10.0, 10.0], params, params.handles, f64::INFINITY,
         );
         if let Some((_, _, e)) = fallback {
             prop_assert!(e.collision_free);

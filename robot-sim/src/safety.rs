@@ -6,7 +6,8 @@
 //! The robot's motion ahead is the commanded twist held for [`SafetyParams::look_ahead_s`]
 //! (the exact arc of the drive), each obstacle's predicted position its snapshot centre
 //! (moved by its velocity estimate when [`SafetyParams::use_velocity`]), grown by what the
-//! speed bound allows since the snapshot, up to [`SafetyParams::growth_cap`]. When the robot
+//! speed bound allows since the snapshot — for a moving obstacle its region *now*, for a
+//! still one up to [`SafetyParams::growth_cap`] over the look-ahead. When the robot
 //! disc (grown by `margin`) would come within reach of an obstacle, the layer tries the same
 //! arc at lower speeds ([`SCALES`], down to a stop) and takes the one whose smallest
 //! predicted gap is the largest — the fastest of equals. Slowing down is only done when it
@@ -24,11 +25,18 @@
 //! checked by a test in `planner-daemon`), so a path the planner accepted past a still disc,
 //! even at exactly the clearance, never trips the layer. (The full bound model over the
 //! look-ahead held the robot in front of such a disc for as long as it stood still.) A
-//! moving obstacle may be anywhere its speed bound reaches since the snapshot — the growth
-//! the planner's time-aware cost also gives it over its horizon — so the layer slows the
-//! robot before a wandering obstacle's possible step into its way. A feed that sends no
-//! velocities (all zero) gets the capped growth for every obstacle: the planner's bound
-//! model carries the margin for moving obstacles there.
+//! moving obstacle may be anywhere its speed bound reaches since the snapshot, so the layer
+//! keeps the robot's next half second out of that region as it is *now* (the issue's
+//! "within its radius of an obstacle's current predicted position"). It does not grow the
+//! region over the look-ahead as well: that reach (0.22 m + 0.5 m/s × 0.65 s at the end of
+//! a period) lies beyond the planner's clearance and motion margin, so it stopped a robot on
+//! every planned pass beside a wandering obstacle, and a stopped robot evades — on the
+//! paper-dynamic tuning seeds 100–149 that added 0.65 m of evasion to the mean trip and
+//! left 3 of 50 goals unreached, with no contact that the region now does not also avoid
+//! (docs/dynamic-tuning.md). What the obstacle may do next is the planner's to foresee (its
+//! time-aware cost and motion margin). A feed that sends no velocities (all zero) gets the
+//! capped growth for every obstacle: the planner's bound model carries the margin for
+//! moving obstacles there.
 
 use ipc_types::{MovingDisc, Pose2};
 
@@ -195,10 +203,11 @@ impl SafetyLayer {
                 } else {
                     m.centre_at(t)
                 };
-                // A moving obstacle may be anywhere its bound reaches; a still one grows by
-                // the capped allowance only (the margin rule in the module doc).
+                // A moving obstacle's region now: anywhere its bound reaches since the
+                // snapshot, held over the look-ahead; a still one grows by the capped
+                // allowance only (the margin rules in the module doc).
                 let growth = if m.vx * m.vx + m.vy * m.vy > STILL_SPEED * STILL_SPEED {
-                    bound * t
+                    bound * age
                 } else {
                     (bound * t).min(self.params.growth_cap)
                 };
@@ -267,13 +276,21 @@ mod tests {
     }
 
     #[test]
-    fn a_moving_obstacle_beside_the_path_grows_by_its_whole_bound() {
-        // The disc 0.3 m beside the line at x = 0.4, walking along it: it may step into the
-        // robot's way anywhere its 0.5 m/s bound reaches, so the robot slows.
-        let walking = [MovingDisc::new(Disc::new(0.4, 0.8, 0.5), 0.1, 0.0)];
+    fn a_moving_obstacle_is_kept_out_of_by_its_region_now() {
+        // The disc's edge 0.31 m from the line at x = 0.3 (reached 0.6 s ahead, beyond the
+        // look-ahead; at 0.5 s the robot is 0.314 m from the edge), walking along it. On a
+        // fresh snapshot its region is the disc itself, 0.09 m beyond the reach (0.22 m):
+        // the robot goes on. (Grown over the look-ahead as well, by 0.5 m/s x 0.5 s, it
+        // would have been held.)
+        let walking = [MovingDisc::new(Disc::new(0.3, 0.81, 0.5), 0.1, 0.0)];
+        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &walking, 0.0, 0.5);
+        assert_eq!(l.twist, AHEAD, "{l:?}");
+        // 0.2 s later it may be anywhere within 0.1 m of there: the reach is 0.32 m, and
+        // the robot slows.
         let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &walking, 0.2, 0.5);
         assert!(l.slowed, "{l:?}");
-        // Standing there, the same disc leaves the robot alone.
+        // Standing there, the same disc grows by the capped allowance only (0.06 m): the
+        // reach is 0.28 m and the robot goes on.
         let standing = [MovingDisc::still(walking[0].disc)];
         let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &standing, 0.2, 0.5);
         assert!(!l.slowed, "{l:?}");

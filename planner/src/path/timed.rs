@@ -8,7 +8,15 @@
 //! arrival time — the obstacle grown by what the snapshot's speed bound allows since the
 //! snapshot, `min(V (latency + t), cap)` — instead of the obstacle inflated by the clearance
 //! alone; beyond the horizon (the robot will have replanned by then) against the inflated
-//! snapshot. The violation of those samples is the larger one; `V` and the cost follow.
+//! snapshot. The violation of those samples is the larger one, the extra counted
+//! [`Motion::weight`] times; `V` and the cost follow.
+//!
+//! The weight is below 1 because the region is where an obstacle *may* be, not where it is:
+//! at the full weight of a collision with the snapshot (`mu` = 1000), a sample a millimetre
+//! inside a region grown by 0.3 m doubled the cost of a path, and the planner drove the long
+//! way round a wandering obstacle or turned back and forth between two routes (the
+//! paper-dynamic tuning seeds; docs/dynamic-tuning.md). The hard limit stays the inflated
+//! snapshot, which every published OK path clears.
 //!
 //! Only obstacles that a region can bring near the start within the horizon take part
 //! ([`PathProblem::near`], found once per problem), so the extra cost of an evaluation is a
@@ -39,6 +47,8 @@ pub struct Motion {
     pub cap: f64,
     /// The robot's heading at the start (rad).
     pub heading: f64,
+    /// How many times the extra violation of the predicted regions counts, in (0, 1].
+    pub weight: f64,
 }
 
 impl Motion {
@@ -50,6 +60,7 @@ impl Motion {
             self.latency_s,
             self.cap,
             self.heading,
+            self.weight,
         ]
         .iter()
         .all(|v| v.is_finite());
@@ -58,6 +69,8 @@ impl Motion {
             && self.horizon_s > 0.0
             && self.latency_s >= 0.0
             && self.cap >= 0.0
+            && self.weight > 0.0
+            && self.weight <= 1.0
     }
 
     /// The growth of a region at arrival time `t` (s after the robot's start).
@@ -167,7 +180,7 @@ impl PathProblem {
                 None => break,
             }
         }
-        extra
+        motion.weight * extra
     }
 
     /// The extra violation of one sample at `q`, reached at `t`.
@@ -235,7 +248,7 @@ impl PathProblem {
                 }
             }
         }
-        extra
+        motion.weight * extra
     }
 }
 
@@ -266,6 +279,7 @@ mod tests {
         latency_s: 0.05,
         cap: 0.5,
         heading: 0.0,
+        weight: 1.0,
     };
 
     fn problem(motion: Option<Motion>, start: Point2) -> PathProblem {
@@ -329,6 +343,7 @@ mod tests {
             latency_s: 0.1,
             cap: 0.3,
             heading: 0.0,
+            weight: 0.3,
         };
         assert!((m.growth(0.2) - 0.15).abs() < 1e-12);
         assert_eq!(m.growth(5.0), 0.3);
@@ -346,6 +361,39 @@ mod tests {
                 ..m
             }
             .is_valid()
+        );
+        for weight in [0.0, 1.5, f64::NAN] {
+            assert!(!Motion { weight, ..m }.is_valid(), "{weight}");
+        }
+    }
+
+    #[test]
+    fn the_weight_scales_the_extra_violation_only() {
+        let start = Point2::new(-0.85, 0.0);
+        let light = Motion {
+            weight: 0.3,
+            ..MOTION
+        };
+        let (full, part, still) = (
+            problem(Some(MOTION), start),
+            problem(Some(light), start),
+            problem(None, start),
+        );
+        let at_it = vec![-0.5, -0.3, -0.1, 0.4, 0.8, 1.2];
+        let (f, p, s) = (
+            full.evaluate(&at_it),
+            part.evaluate(&at_it),
+            still.evaluate(&at_it),
+        );
+        let extra = f.violation - s.violation;
+        assert!(extra > 0.0, "{f:?} {s:?}");
+        assert!(
+            (p.violation - s.violation - 0.3 * extra).abs() <= 1e-12,
+            "{p:?} {f:?} {s:?}"
+        );
+        assert!(
+            (part.cost(&at_it) - p.cost).abs() <= 1e-9 * p.cost,
+            "kernel agrees"
         );
     }
 }

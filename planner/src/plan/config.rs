@@ -82,6 +82,13 @@ pub struct RefinedOptions {
     /// collision-free candidate, else the exact route fitted with enough handling points
     /// (see `super::safe`). Buys: liveness in the daemon (a colliding answer stops the robot).
     pub collision_free_fallback: bool,
+    /// When the swarm's best is more than [`DETOUR_RATIO`](super::safe::DETOUR_RATIO) times
+    /// the exact length (plus [`DETOUR_SLACK`](super::safe::DETOUR_SLACK)), also build the
+    /// exact route fitted with enough handling points (as the fallback does) and answer with
+    /// it when it costs less. Buys: the short way through a narrow gap that the handling
+    /// points chosen for the call cannot thread (paper-dynamic tuning seeds: the robot drove
+    /// 2 m the long way round while the gap stayed open; docs/dynamic-tuning.md).
+    pub detour_check: bool,
 }
 
 impl Default for RefinedOptions {
@@ -97,6 +104,7 @@ impl Default for RefinedOptions {
             polish_routes: true,
             safety_margin: 0.005,
             collision_free_fallback: true,
+            detour_check: true,
         }
     }
 }

@@ -231,6 +231,35 @@ impl Planner {
             &mut self.rng,
         );
 
+        // A long way round while the exact route is much shorter (or a best that collides,
+        // which the fallback may answer with a long way round): the exact route fitted with
+        // enough handling points, built now (before the polish spends the rest of a time
+        // budget) and taken at the end when it costs less.
+        let swarm_best = report.evaluate(&outcome.best_x);
+        let detour = match exact_length {
+            Some(x)
+                if refined
+                    && self.cfg.refined.detour_check
+                    && safe::is_detour(swarm_best.length, x) =>
+            {
+                // The short way first; else any fit, which may still beat the swarm's.
+                [safe::detour_limit(x), f64::INFINITY]
+                    .into_iter()
+                    .find_map(|longest| {
+                        safe::construct(
+                            &mut self.exact,
+                            world,
+                            &inflated,
+                            self.cfg.bounds,
+                            params,
+                            handles,
+                            longest,
+                        )
+                    })
+            }
+            _ => None,
+        };
+
         let mut z = outcome.best_x.clone();
         let mut evals = outcome.evals;
         let mut convergence = outcome.convergence;
@@ -302,11 +331,19 @@ impl Planner {
                 self.cfg.bounds,
                 params,
                 handles,
+                f64::INFINITY,
             ) {
                 z = zf;
                 eval = ef;
                 answer = Some(p);
             }
+        }
+        if let Some((p, zd, ed)) = detour
+            && ed.cost < eval.cost
+        {
+            z = zd;
+            eval = ed;
+            answer = Some(p);
         }
         let answer = answer.unwrap_or(report);
         let shortfall = match (eval.collision_free, exact_length, refined) {

@@ -21,6 +21,21 @@ use super::World;
 pub const FALLBACK_MARGINS: [f64; 5] = [0.01, 0.03, 0.08, 0.2, 0.4];
 /// Largest number of handling points the constructive fallback fits.
 pub const FALLBACK_MAX_HANDLES: usize = 24;
+/// A swarm answer longer than this many times the exact length (plus [`DETOUR_SLACK`]) is
+/// a detour worth checking against [`construct`] ([`super::RefinedOptions::detour_check`]).
+pub const DETOUR_RATIO: f64 = 1.1;
+/// See [`DETOUR_RATIO`] (m).
+pub const DETOUR_SLACK: f64 = 0.1;
+
+/// The longest path (m) that is no detour against the exact length `exact`.
+pub fn detour_limit(exact: f64) -> f64 {
+    DETOUR_RATIO * exact + DETOUR_SLACK
+}
+
+/// True when a path of `length` is a detour against the exact `exact` length.
+pub fn is_detour(length: f64, exact: f64) -> bool {
+    length > detour_limit(exact)
+}
 
 /// Why an answer is not collision-free.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -99,7 +114,9 @@ pub fn best_free<'a>(
 /// by the clearance) grown by it; for n from
 /// `from` up to [`FALLBACK_MAX_HANDLES`], the least-squares fit of each route with n handling
 /// points; the first fit whose polyline clears `inflated` wins (the fewest handling points,
-/// then the smallest margin). Returns the problem of that n, the fit and its evaluation.
+/// then the smallest margin). Routes longer than `longest` (m) are left out (the detour
+/// check wants the short way only; the fallback passes infinity). Returns the problem of
+/// that n, the fit and its evaluation.
 pub fn construct(
     exact: &mut ExactSolver,
     world: &World<'_>,
@@ -107,6 +124,7 @@ pub fn construct(
     bounds: [f64; 2],
     params: PathParams,
     from: usize,
+    longest: f64,
 ) -> Option<(PathProblem, Vec<f64>, PathEval)> {
     let (start, goal, obstacles) = (world.start, world.goal, world.obstacles);
     let routes: Vec<Vec<Point2>> = FALLBACK_MARGINS
@@ -114,7 +132,7 @@ pub fn construct(
         .filter_map(|&m| {
             let grown: Vec<Disc> = inflated.iter().map(|d| d.inflated(m)).collect();
             let route = exact.solve(start, goal, &grown).ok().flatten()?;
-            Some(route.resample(params.samples))
+            (route.length <= longest).then(|| route.resample(params.samples))
         })
         .collect();
     if routes.is_empty() {

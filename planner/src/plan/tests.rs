@@ -146,3 +146,47 @@ fn planner_reports_exact_length_and_no_path() {
     assert_eq!(plan.exact_length, None);
     assert!(!plan.eval.collision_free);
 }
+
+#[test]
+fn a_narrow_gap_on_the_exact_route_is_not_driven_round() {
+    // Two discs leave a 0.2 m gap (0.1 m at the 0.05 m clearance) on the exact route, which
+    // bends through it; two handling points cannot thread it, and the swarm alone answers
+    // with the long way round on most seeds. The detour check answers with the exact route
+    // fitted with more handling points, collision-free, on every seed.
+    const GAP: [Disc; 2] = [Disc::new(0.0, 1.3, 1.2), Disc::new(0.0, -1.3, 1.2)];
+    let world = World {
+        start: Point2::new(-2.0, 1.5),
+        goal: Point2::new(2.0, -1.5),
+        obstacles: &GAP,
+    };
+    let run = |detour_check: bool, seed: u64| {
+        let mut cfg = PlannerConfig {
+            warm_start: false,
+            ..PlannerConfig::default()
+        };
+        cfg.path.clearance = 0.05;
+        cfg.path.handles = 2;
+        cfg.handles = Handles::Fixed;
+        cfg.refined.detour_check = detour_check;
+        Planner::new(cfg, seed)
+            .unwrap()
+            .plan(&world, Budget::Evaluations(400))
+            .unwrap()
+    };
+    let mut helped = 0;
+    for seed in 0..8 {
+        let (with, without) = (run(true, seed), run(false, seed));
+        let exact = with.exact_length.expect("the gap is open");
+        assert!(with.eval.collision_free, "seed {seed}");
+        assert!(
+            !safe::is_detour(with.eval.length, exact),
+            "seed {seed}: {} against the exact {exact}",
+            with.eval.length
+        );
+        helped += usize::from(safe::is_detour(without.eval.length, exact));
+    }
+    assert!(
+        helped > 0,
+        "the swarm alone always found the gap: no case for the check"
+    );
+}

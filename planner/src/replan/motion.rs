@@ -5,6 +5,14 @@
 //! by their index in the snapshot (the feed keeps the order); a change of count forgets the
 //! history. A static field gets no margin, and no obstacle is grown over the robot or the
 //! goal (the margin stops short of them, so the exact solver still sees both outside).
+//!
+//! The margin is room to prefer, not a wall: two obstacles whose clearance-inflated discs
+//! leave a gap between them keep at least [`GAP_LEFT`] of that gap open, their margins
+//! shrunk in proportion. (Grown in full, every gap narrower than the two margins closed,
+//! and the planner drove the long way round a wandering obstacle while the gap it closed
+//! was open to the robot: on the paper-dynamic tuning seeds the refined robot drove 1.0 m
+//! more than the exact path along OK paths; see docs/dynamic-tuning.md.) The robot's
+//! predicted region in such a gap is the time-aware cost's to weigh.
 //! Pure: no clock; allocates only when the count grows.
 
 use ipc_types::{Disc, Point2};
@@ -17,6 +25,8 @@ pub const MAX_MARGIN: f64 = 0.5;
 
 /// What a grown disc leaves between itself (inflated) and the start or the goal (m).
 const ROOM_LEFT: f64 = 1e-3;
+/// The share of the gap between two clearance-inflated discs that their margins leave open.
+pub const GAP_LEFT: f64 = 0.5;
 
 /// Recent steps of every obstacle and the grown discs of the last snapshot.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,7 +89,27 @@ impl MotionMargin {
             let margin = self.margin(k).min(room(start)).min(room(goal)).max(0.0);
             self.grown.push(Disc::new(d.x, d.y, d.r + margin));
         }
+        self.keep_gaps_open(clearance);
         &self.grown
+    }
+
+    /// Shrinks the margins of every pair of grown discs that would fill more than
+    /// `1 - GAP_LEFT` of the gap their clearance-inflated discs leave (never grows one).
+    fn keep_gaps_open(&mut self, clearance: f64) {
+        let n = self.grown.len();
+        for i in 0..n {
+            for j in i + 1..n {
+                let (a, b) = (self.prev[i], self.prev[j]);
+                let gap = a.centre().dist(b.centre()) - a.r - b.r - 2.0 * clearance;
+                let (mi, mj) = (self.grown[i].r - a.r, self.grown[j].r - b.r);
+                let allowed = (1.0 - GAP_LEFT) * gap;
+                if gap > 0.0 && mi + mj > allowed {
+                    let s = allowed / (mi + mj);
+                    self.grown[i].r = a.r + mi * s;
+                    self.grown[j].r = b.r + mj * s;
+                }
+            }
+        }
     }
 }
 
@@ -135,6 +165,41 @@ mod tests {
         // A goal already inside the inflated disc: not grown at all.
         let g = sut.grown(FAR, Point2::new(1.3, 0.0), 0.3).to_vec();
         assert_eq!(g[0].r, 1.0);
+    }
+
+    #[test]
+    fn margins_leave_half_of_a_gap_open() {
+        // Two unit discs 3 m apart, both stepping 0.1 m: at clearance 0.3 the gap between
+        // them is 0.4 m; margins of 0.15 m each would leave 0.1 m, so they shrink to 0.1 m
+        // and leave 0.2 m. A far third disc keeps its whole margin.
+        let at = |dx: f64| {
+            vec![
+                Disc::new(dx, 0.0, 1.0),
+                Disc::new(3.0 + dx, 0.0, 1.0),
+                Disc::new(dx, 9.0, 1.0),
+            ]
+        };
+        let mut sut = MotionMargin::new(1.5);
+        sut.observe(&at(0.0));
+        sut.observe(&at(0.1));
+        let g = sut.grown(FAR, FAR, 0.3).to_vec();
+        assert!(
+            (g[0].r - 1.1).abs() < 1e-12 && (g[1].r - 1.1).abs() < 1e-12,
+            "{g:?}"
+        );
+        assert!((g[2].r - 1.15).abs() < 1e-12, "{g:?}");
+        let left = g[0].centre().dist(g[1].centre()) - g[0].r - g[1].r - 0.6;
+        assert!((left - GAP_LEFT * 0.4).abs() < 1e-12, "{left}");
+        // Discs whose inflated discs overlap already keep their margins.
+        let touching = |dx: f64| vec![Disc::new(dx, 0.0, 1.0), Disc::new(2.2 + dx, 0.0, 1.0)];
+        let mut sut = MotionMargin::new(1.5);
+        sut.observe(&touching(0.0));
+        sut.observe(&touching(0.1));
+        let g = sut.grown(FAR, FAR, 0.3).to_vec();
+        assert!(
+            (g[0].r - 1.15).abs() < 1e-12 && (g[1].r - 1.15).abs() < 1e-12,
+            "{g:?}"
+        );
     }
 
     #[test]
