@@ -80,6 +80,9 @@ pub struct ReplanConfig {
     pub standoff_margin: f64,
     /// Grow obstacles by this many periods of their recent step ([`MotionMargin`]).
     pub motion_periods: f64,
+    /// The share of a gap between two clearance-inflated obstacles that their motion
+    /// margins leave open, in [0, 1]; 0 (the default): margins fill gaps.
+    pub gap_left: f64,
     /// Evaluations of an early path ([`Replanner::plan_early`]); 0: no early paths.
     pub early_evals: u64,
     /// The track of a directed obstacle ([`track::Directed`]) over this many seconds ahead
@@ -90,7 +93,7 @@ pub struct ReplanConfig {
 
 impl Default for ReplanConfig {
     /// Bound model capped at 0.5 m, a time-aware horizon of 0.6 s (three periods of the
-    /// paper's 0.2 s) with 50 ms of latency weighted 0.3, evasion over 0.6 s, the paper's DWMR (0.5 m/s,
+    /// paper's 0.2 s) with 50 ms of latency at full weight, evasion over 0.6 s, the paper's DWMR (0.5 m/s,
     /// 3 rad/s), standoff margin 0.1 m, motion margin 1.5 periods, early paths of 300
     /// evaluations, a 4 s look-ahead along directed obstacles' tracks.
     fn default() -> Self {
@@ -99,11 +102,12 @@ impl Default for ReplanConfig {
             cap: 0.5,
             horizon_s: 0.6,
             latency_s: 0.05,
-            timed_weight: 0.3,
+            timed_weight: 1.0,
             evade_horizon_s: 0.6,
             agility: Agility { v: 0.5, w: 3.0 },
             standoff_margin: 0.1,
             motion_periods: 1.5,
+            gap_left: 0.0,
             early_evals: 300,
             lookahead_s: 4.0,
         }
@@ -213,7 +217,7 @@ impl Replanner {
                 point: goal,
             },
             snapshot: None,
-            motion: MotionMargin::new(cfg.motion_periods),
+            motion: MotionMargin::new(cfg.motion_periods, cfg.gap_left),
             directed: track::Directed::default(),
             state: None,
             trackers: [SeqTracker::new(); 3],
@@ -231,7 +235,7 @@ impl Replanner {
 
     /// The same with `cfg`.
     pub fn with_config(mut self, cfg: ReplanConfig) -> Self {
-        self.motion = MotionMargin::new(cfg.motion_periods);
+        self.motion = MotionMargin::new(cfg.motion_periods, cfg.gap_left);
         self.cfg = cfg;
         self
     }

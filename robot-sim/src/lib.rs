@@ -18,5 +18,5 @@ pub use contact::{Contact, Doing};
 pub use follower::{Command, Follower, FollowerError, FollowerParams};
 pub use kinematics::{DiffDrive, DiffDriveError, Twist, WheelSpeeds};
 pub use odometry::{EncoderError, EncoderNoise, Encoders, Odometry, OdometryError, WheelTicks};
-pub use safety::{Limited, SafetyLayer, SafetyParams};
+pub use safety::{Caution, Limited, SafetyLayer, SafetyParams};
 pub use sim::{Motion, Sim, SimError, SimParams, StopReason};

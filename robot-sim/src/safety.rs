@@ -6,8 +6,8 @@
 //! The robot's motion ahead is the commanded twist held for [`SafetyParams::look_ahead_s`]
 //! (the exact arc of the drive), each obstacle's predicted position its snapshot centre
 //! (moved by its velocity estimate when [`SafetyParams::use_velocity`]), grown by what the
-//! speed bound allows since the snapshot — for a moving obstacle its region *now*, for a
-//! still one up to [`SafetyParams::growth_cap`] over the look-ahead. When the robot
+//! speed bound allows since the snapshot by each step ahead, a still one up to
+//! [`SafetyParams::growth_cap`]. When the robot
 //! disc (grown by `margin`) would come within reach of an obstacle, the layer tries the same
 //! arc at lower speeds ([`SCALES`], down to a stop) and takes the one whose smallest
 //! predicted gap is the largest — the fastest of equals. Slowing down is only done when it
@@ -25,18 +25,22 @@
 //! checked by a test in `planner-daemon`), so a path the planner accepted past a still disc,
 //! even at exactly the clearance, never trips the layer. (The full bound model over the
 //! look-ahead held the robot in front of such a disc for as long as it stood still.) A
-//! moving obstacle may be anywhere its speed bound reaches since the snapshot, so the layer
-//! keeps the robot's next half second out of that region as it is *now* (the issue's
-//! "within its radius of an obstacle's current predicted position"). It does not grow the
-//! region over the look-ahead as well: that reach (0.22 m + 0.5 m/s × 0.65 s at the end of
-//! a period) lies beyond the planner's clearance and motion margin, so it stopped a robot on
-//! every planned pass beside a wandering obstacle, and a stopped robot evades — on the
-//! paper-dynamic tuning seeds 100–149 that added 0.65 m of evasion to the mean trip and
-//! left 3 of 50 goals unreached, with no contact that the region now does not also avoid
-//! (docs/dynamic-tuning.md). What the obstacle may do next is the planner's to foresee (its
-//! time-aware cost and motion margin). A feed that sends no velocities (all zero) gets the
-//! capped growth for every obstacle: the planner's bound model carries the margin for
+//! moving obstacle may be anywhere its speed bound reaches since the snapshot, and by the
+//! end of the look-ahead farther still, so the layer slows the robot before a wandering
+//! obstacle's possible step into its way. A feed that sends no velocities (all zero) gets
+//! the capped growth for every obstacle: the planner's bound model carries the margin for
 //! moving obstacles there.
+//!
+//! **Two cautions.** That growth over the look-ahead ([`Caution::Ahead`], the default) reaches
+//! 0.22 m + 0.5 m/s × 0.65 s at the end of a period, beyond the planner's clearance and
+//! motion margin, so it stops a robot on most planned passes beside a wandering obstacle,
+//! and a stopped robot evades: on the paper-dynamic tuning seeds that is 0.66 m of evasion
+//! in a 10.45 m mean trip. [`Caution::Now`] keeps the robot's next half second out of the
+//! region *now* only (the issue's "within its radius of an obstacle's current predicted
+//! position") and leaves what the obstacle may do next to the planner. With the planner's
+//! lean settings it cuts the mean trip to 9.69 m on the tuning seeds, but contacts rise
+//! from 0 to 3 in 200 there and to 4 in 50 on two scenarios it was not tuned on
+//! (docs/dynamic-tuning/README.md), so it is not the default.
 
 use ipc_types::{MovingDisc, Pose2};
 
@@ -66,6 +70,8 @@ pub struct SafetyParams {
     /// default): an obstacle may be anywhere its speed bound reaches, around its snapshot
     /// position — the safe reading when obstacles change direction at will.
     pub use_velocity: bool,
+    /// How far ahead a moving obstacle's region grows ([`Caution::Ahead`] by default).
+    pub caution: Caution,
 }
 
 impl Default for SafetyParams {
@@ -76,6 +82,7 @@ impl Default for SafetyParams {
             margin: 0.02,
             growth_cap: 0.06,
             use_velocity: false,
+            caution: Caution::Ahead,
         }
     }
 }
@@ -86,6 +93,18 @@ impl SafetyParams {
     pub fn reach(&self, robot_radius: f64) -> f64 {
         robot_radius + self.margin + self.growth_cap
     }
+}
+
+/// How far ahead the layer grows a moving obstacle's region.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Caution {
+    /// Its region grown over the look-ahead: wherever its speed bound reaches by each step
+    /// ahead (the default).
+    #[default]
+    Ahead,
+    /// Its region now only: where its speed bound reaches since the snapshot, held over
+    /// the look-ahead (the lean profile; see the module doc).
+    Now,
 }
 
 /// What the safety layer did to a command.
@@ -123,6 +142,7 @@ impl SafetyLayer {
                 margin: params.margin.max(0.0),
                 growth_cap: params.growth_cap.max(0.0),
                 use_velocity: params.use_velocity,
+                caution: params.caution,
             },
             drive,
             robot_radius: robot_radius.max(0.0),
@@ -179,8 +199,9 @@ impl SafetyLayer {
     }
 
     /// The smallest predicted gap (m) between the robot disc (grown by the margin) and the
-    /// obstacles over the look-ahead, holding `cmd` scaled by `scale`; the obstacles grow at
-    /// `bound` (0 when their velocities move them instead).
+    /// obstacles over the look-ahead, holding `cmd` scaled by `scale`; the obstacles of a
+    /// snapshot `age` seconds old grow at `bound` (0 when their velocities move them
+    /// instead), a moving one up to each step ahead or, with [`Caution::Now`], up to now.
     fn worst_gap(
         &self,
         pose: Pose2,
@@ -207,7 +228,11 @@ impl SafetyLayer {
                 // snapshot, held over the look-ahead; a still one grows by the capped
                 // allowance only (the margin rules in the module doc).
                 let growth = if m.vx * m.vx + m.vy * m.vy > STILL_SPEED * STILL_SPEED {
-                    bound * age
+                    bound
+                        * match self.params.caution {
+                            Caution::Ahead => t,
+                            Caution::Now => age,
+                        }
                 } else {
                     (bound * t).min(self.params.growth_cap)
                 };
@@ -276,24 +301,37 @@ mod tests {
     }
 
     #[test]
-    fn a_moving_obstacle_is_kept_out_of_by_its_region_now() {
+    fn a_moving_obstacle_grows_over_the_look_ahead_or_only_to_now() {
         // The disc's edge 0.31 m from the line at x = 0.3 (reached 0.6 s ahead, beyond the
-        // look-ahead; at 0.5 s the robot is 0.314 m from the edge), walking along it. On a
-        // fresh snapshot its region is the disc itself, 0.09 m beyond the reach (0.22 m):
-        // the robot goes on. (Grown over the look-ahead as well, by 0.5 m/s x 0.5 s, it
-        // would have been held.)
+        // look-ahead; at 0.5 s the robot is 0.314 m from the edge), walking along it.
         let walking = [MovingDisc::new(Disc::new(0.3, 0.81, 0.5), 0.1, 0.0)];
+        let now = SafetyLayer::new(
+            SafetyParams {
+                caution: Caution::Now,
+                ..SafetyParams::default()
+            },
+            DiffDrive::default(),
+            0.2,
+        );
+        // Grown over the look-ahead (the default), by 0.5 m/s x 0.5 s, it may step into the
+        // robot's way: the robot slows, even on a fresh snapshot.
         let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &walking, 0.0, 0.5);
+        assert!(l.slowed, "{l:?}");
+        // Its region now, on a fresh snapshot, is the disc itself, 0.09 m beyond the reach
+        // (0.22 m): the robot goes on.
+        let l = now.limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &walking, 0.0, 0.5);
         assert_eq!(l.twist, AHEAD, "{l:?}");
         // 0.2 s later it may be anywhere within 0.1 m of there: the reach is 0.32 m, and
         // the robot slows.
-        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &walking, 0.2, 0.5);
+        let l = now.limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &walking, 0.2, 0.5);
         assert!(l.slowed, "{l:?}");
         // Standing there, the same disc grows by the capped allowance only (0.06 m): the
-        // reach is 0.28 m and the robot goes on.
+        // reach is 0.28 m and the robot goes on, whatever the caution.
         let standing = [MovingDisc::still(walking[0].disc)];
-        let l = layer().limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &standing, 0.2, 0.5);
-        assert!(!l.slowed, "{l:?}");
+        for sut in [layer(), now] {
+            let l = sut.limit(Pose2::new(0.0, 0.0, 0.0), AHEAD, &standing, 0.2, 0.5);
+            assert!(!l.slowed, "{l:?}");
+        }
     }
 
     #[test]

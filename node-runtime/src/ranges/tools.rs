@@ -592,6 +592,7 @@ pub const UNRANGED: &[(&str, &str)] = &[
     ("--any-namespace", "a switch"),
     ("--compare", "a switch"),
     ("--cold-replans", "a switch"),
+    ("--lean", "a switch"),
     ("--overlap", "a switch"),
     ("--message", "state, obstacles or path"),
     ("--wait", "waitset, spin or both"),

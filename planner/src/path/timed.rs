@@ -11,12 +11,12 @@
 //! snapshot. The violation of those samples is the larger one, the extra counted
 //! [`Motion::weight`] times; `V` and the cost follow.
 //!
-//! The weight is below 1 because the region is where an obstacle *may* be, not where it is:
-//! at the full weight of a collision with the snapshot (`mu` = 1000), a sample a millimetre
-//! inside a region grown by 0.3 m doubled the cost of a path, and the planner drove the long
-//! way round a wandering obstacle or turned back and forth between two routes (the
-//! paper-dynamic tuning seeds; docs/dynamic-tuning.md). The hard limit stays the inflated
-//! snapshot, which every published OK path clears.
+//! The weight is 1 by default (a sample in a region counts as in a collision). The lean
+//! profile counts it 0.3: the region is where an obstacle *may* be, and at full weight
+//! (`mu` = 1000) a sample a millimetre inside a region grown by 0.3 m doubles the cost of a
+//! path, so the planner drives the long way round a wandering obstacle or turns between two
+//! routes (docs/dynamic-tuning/README.md). The hard limit stays the inflated snapshot, which
+//! every published OK path clears.
 //!
 //! Only obstacles that a region can bring near the start within the horizon take part
 //! ([`PathProblem::near`], found once per problem), so the extra cost of an evaluation is a

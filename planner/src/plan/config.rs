@@ -87,7 +87,9 @@ pub struct RefinedOptions {
     /// exact route fitted with enough handling points (as the fallback does) and answer with
     /// it when it costs less. Buys: the short way through a narrow gap that the handling
     /// points chosen for the call cannot thread (paper-dynamic tuning seeds: the robot drove
-    /// 2 m the long way round while the gap stayed open; docs/dynamic-tuning.md).
+    /// 2 m the long way round while the gap stayed open). Off by default: with the default
+    /// dynamic safety logic it changed nothing that matters (docs/dynamic-tuning/README.md);
+    /// the lean profile turns it on.
     pub detour_check: bool,
 }
 
@@ -104,7 +106,7 @@ impl Default for RefinedOptions {
             polish_routes: true,
             safety_margin: 0.005,
             collision_free_fallback: true,
-            detour_check: true,
+            detour_check: false,
         }
     }
 }

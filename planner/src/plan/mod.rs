@@ -245,17 +245,7 @@ impl Planner {
                 // The short way first; else any fit, which may still beat the swarm's.
                 [safe::detour_limit(x), f64::INFINITY]
                     .into_iter()
-                    .find_map(|longest| {
-                        safe::construct(
-                            &mut self.exact,
-                            world,
-                            &inflated,
-                            self.cfg.bounds,
-                            params,
-                            handles,
-                            longest,
-                        )
-                    })
+                    .find_map(|longest| self.construct(world, &inflated, params, longest))
             }
             _ => None,
         };
@@ -324,15 +314,9 @@ impl Planner {
             if let Some((zf, ef)) = found {
                 z = zf;
                 eval = ef;
-            } else if let Some((p, zf, ef)) = safe::construct(
-                &mut self.exact,
-                world,
-                &inflated,
-                self.cfg.bounds,
-                params,
-                handles,
-                f64::INFINITY,
-            ) {
+            } else if let Some((p, zf, ef)) =
+                self.construct(world, &inflated, params, f64::INFINITY)
+            {
                 z = zf;
                 eval = ef;
                 answer = Some(p);
@@ -380,6 +364,27 @@ impl Planner {
             convergence,
             shortfall,
         })
+    }
+
+    /// [`safe::construct`] on `world` from the call's handling points (`params.handles`) up,
+    /// routes no longer than `longest`.
+    fn construct(
+        &mut self,
+        world: &World<'_>,
+        inflated: &[Disc],
+        params: PathParams,
+        longest: f64,
+    ) -> Option<(PathProblem, Vec<f64>, PathEval)> {
+        let bounds = self.cfg.bounds;
+        safe::construct(
+            &mut self.exact,
+            world,
+            inflated,
+            bounds,
+            params,
+            params.handles,
+            longest,
+        )
     }
 
     /// The handling points of this call: `path.handles`, or with `Handles::Auto` (refined)

@@ -6,13 +6,13 @@
 //! history. A static field gets no margin, and no obstacle is grown over the robot or the
 //! goal (the margin stops short of them, so the exact solver still sees both outside).
 //!
-//! The margin is room to prefer, not a wall: two obstacles whose clearance-inflated discs
-//! leave a gap between them keep at least [`GAP_LEFT`] of that gap open, their margins
-//! shrunk in proportion. (Grown in full, every gap narrower than the two margins closed,
-//! and the planner drove the long way round a wandering obstacle while the gap it closed
-//! was open to the robot: on the paper-dynamic tuning seeds the refined robot drove 1.0 m
-//! more than the exact path along OK paths; see docs/dynamic-tuning.md.) The robot's
-//! predicted region in such a gap is the time-aware cost's to weigh.
+//! Optionally ([`MotionMargin::new`]'s `gap_left`, the lean profile's 0.5) the margin is
+//! room to prefer, not a wall: two obstacles whose clearance-inflated discs leave a gap
+//! between them keep at least that share of the gap open, their margins shrunk in
+//! proportion. Grown in full (the default), every gap narrower than the two margins closes,
+//! and the planner drives the long way round a wandering obstacle while the gap it closed
+//! is open to the robot; left open, the robot passes with less room
+//! (docs/dynamic-tuning/README.md).
 //! Pure: no clock; allocates only when the count grows.
 
 use ipc_types::{Disc, Point2};
@@ -25,13 +25,12 @@ pub const MAX_MARGIN: f64 = 0.5;
 
 /// What a grown disc leaves between itself (inflated) and the start or the goal (m).
 const ROOM_LEFT: f64 = 1e-3;
-/// The share of the gap between two clearance-inflated discs that their margins leave open.
-pub const GAP_LEFT: f64 = 0.5;
 
 /// Recent steps of every obstacle and the grown discs of the last snapshot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotionMargin {
     periods: f64,
+    gap_left: f64,
     prev: Vec<Disc>,
     /// `steps[k * WINDOW + w]`: obstacle k's step into ring slot w.
     steps: Vec<f64>,
@@ -41,13 +40,13 @@ pub struct MotionMargin {
 
 impl MotionMargin {
     /// Margins of `periods` (>= 0, finite) times the largest recent step; 0 disables them.
-    pub fn new(periods: f64) -> Self {
+    /// `gap_left` in [0, 1]: the share of a gap between two clearance-inflated discs their
+    /// margins leave open (0: margins fill gaps; out of range or NaN counts as 0).
+    pub fn new(periods: f64, gap_left: f64) -> Self {
+        let clean = |v: f64, hi: f64| if v.is_finite() { v.clamp(0.0, hi) } else { 0.0 };
         Self {
-            periods: if periods.is_finite() {
-                periods.max(0.0)
-            } else {
-                0.0
-            },
+            periods: clean(periods, f64::INFINITY),
+            gap_left: clean(gap_left, 1.0),
             prev: Vec::new(),
             steps: Vec::new(),
             next: 0,
@@ -89,12 +88,14 @@ impl MotionMargin {
             let margin = self.margin(k).min(room(start)).min(room(goal)).max(0.0);
             self.grown.push(Disc::new(d.x, d.y, d.r + margin));
         }
-        self.keep_gaps_open(clearance);
+        if self.gap_left > 0.0 {
+            self.keep_gaps_open(clearance);
+        }
         &self.grown
     }
 
     /// Shrinks the margins of every pair of grown discs that would fill more than
-    /// `1 - GAP_LEFT` of the gap their clearance-inflated discs leave (never grows one).
+    /// `1 - gap_left` of the gap their clearance-inflated discs leave (never grows one).
     fn keep_gaps_open(&mut self, clearance: f64) {
         let n = self.grown.len();
         for i in 0..n {
@@ -102,7 +103,7 @@ impl MotionMargin {
                 let (a, b) = (self.prev[i], self.prev[j]);
                 let gap = a.centre().dist(b.centre()) - a.r - b.r - 2.0 * clearance;
                 let (mi, mj) = (self.grown[i].r - a.r, self.grown[j].r - b.r);
-                let allowed = (1.0 - GAP_LEFT) * gap;
+                let allowed = (1.0 - self.gap_left) * gap;
                 if gap > 0.0 && mi + mj > allowed {
                     let s = allowed / (mi + mj);
                     self.grown[i].r = a.r + mi * s;
@@ -129,7 +130,7 @@ mod tests {
 
     #[test]
     fn a_static_field_gets_no_margin() {
-        let mut sut = MotionMargin::new(1.5);
+        let mut sut = MotionMargin::new(1.5, 0.0);
         for _ in 0..3 {
             sut.observe(&field(0.0));
         }
@@ -138,7 +139,7 @@ mod tests {
 
     #[test]
     fn a_moving_obstacle_is_grown_by_its_largest_recent_step_only() {
-        let mut sut = MotionMargin::new(1.5);
+        let mut sut = MotionMargin::new(1.5, 0.0);
         sut.observe(&field(0.0));
         sut.observe(&field(0.1));
         sut.observe(&field(0.12));
@@ -155,7 +156,7 @@ mod tests {
 
     #[test]
     fn no_disc_is_grown_over_the_start_or_the_goal() {
-        let mut sut = MotionMargin::new(1.5);
+        let mut sut = MotionMargin::new(1.5, 0.0);
         sut.observe(&field(0.0));
         sut.observe(&field(0.2));
         // Start 1.35 m from the first centre: with clearance 0.3 only 0.05 m of room.
@@ -179,7 +180,7 @@ mod tests {
                 Disc::new(dx, 9.0, 1.0),
             ]
         };
-        let mut sut = MotionMargin::new(1.5);
+        let mut sut = MotionMargin::new(1.5, 0.5);
         sut.observe(&at(0.0));
         sut.observe(&at(0.1));
         let g = sut.grown(FAR, FAR, 0.3).to_vec();
@@ -189,10 +190,10 @@ mod tests {
         );
         assert!((g[2].r - 1.15).abs() < 1e-12, "{g:?}");
         let left = g[0].centre().dist(g[1].centre()) - g[0].r - g[1].r - 0.6;
-        assert!((left - GAP_LEFT * 0.4).abs() < 1e-12, "{left}");
+        assert!((left - 0.5 * 0.4).abs() < 1e-12, "{left}");
         // Discs whose inflated discs overlap already keep their margins.
         let touching = |dx: f64| vec![Disc::new(dx, 0.0, 1.0), Disc::new(2.2 + dx, 0.0, 1.0)];
-        let mut sut = MotionMargin::new(1.5);
+        let mut sut = MotionMargin::new(1.5, 0.5);
         sut.observe(&touching(0.0));
         sut.observe(&touching(0.1));
         let g = sut.grown(FAR, FAR, 0.3).to_vec();
@@ -204,7 +205,7 @@ mod tests {
 
     #[test]
     fn jumps_are_capped_and_a_new_count_forgets_the_history() {
-        let mut sut = MotionMargin::new(1.5);
+        let mut sut = MotionMargin::new(1.5, 0.0);
         sut.observe(&field(0.0));
         sut.observe(&field(3.0));
         assert_eq!(sut.margin(0), MAX_MARGIN);
@@ -215,7 +216,7 @@ mod tests {
 
     #[test]
     fn zero_periods_disable_it() {
-        let mut sut = MotionMargin::new(0.0);
+        let mut sut = MotionMargin::new(0.0, 0.0);
         sut.observe(&field(0.0));
         sut.observe(&field(0.3));
         assert_eq!(grown(&mut sut), field(0.3));

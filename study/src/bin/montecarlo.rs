@@ -91,6 +91,12 @@ struct Args {
     /// Dynamic: start every replan from a fresh uniform population (no warm start).
     #[arg(long)]
     cold_replans: bool,
+    /// Dynamic: the lean profile — the robot's safety layer keeps out of a moving
+    /// obstacle's region now only, the time-aware cost weighs 0.3, motion margins leave
+    /// half of a gap open, the refined planner checks for detours (shorter trips, more
+    /// contacts: docs/dynamic-tuning/README.md).
+    #[arg(long)]
+    lean: bool,
     /// Dynamic: time from a snapshot to the publication of its path (ms), the daemon's
     /// budget [default: 50].
     #[arg(long, value_parser = real(&range::LATENCY_MS), allow_hyphen_values = true)]
@@ -225,15 +231,29 @@ fn config(a: &Args) -> Result<StudyConfig, String> {
     Ok(cfg)
 }
 
+/// The lean profile's weight of the time-aware cost (`--lean`).
+const LEAN_TIMED_WEIGHT: f64 = 0.3;
+/// The lean profile's share of a gap that motion margins leave open (`--lean`).
+const LEAN_GAP_LEFT: f64 = 0.5;
+
 /// The daemon's reaction to moving obstacles, with the flags that override it.
 fn dynamic_defaults(a: &Args) -> DynamicParams {
     let d = DynamicParams::default();
     let latency_s = a.latency_ms.map_or(d.latency_s, |ms| ms / 1e3);
     let r = d.replan;
+    let (safety_caution, timed_weight, gap_left) = if a.lean {
+        (robot_sim::Caution::Now, LEAN_TIMED_WEIGHT, LEAN_GAP_LEFT)
+    } else {
+        (d.safety_caution, r.timed_weight, r.gap_left)
+    };
     DynamicParams {
         latency_s,
+        safety_caution,
+        detour_check: a.lean || d.detour_check,
         replan: ReplanConfig {
             latency_s,
+            timed_weight,
+            gap_left,
             horizon_s: a.horizon_s.unwrap_or(r.horizon_s),
             motion_periods: a.motion_periods.unwrap_or(r.motion_periods),
             evade_horizon_s: a.evade_horizon_s.unwrap_or(r.evade_horizon_s),

@@ -166,6 +166,12 @@ pub struct DynamicParams {
     pub stale_periods: f64,
     /// How the planner daemon reacts to moving obstacles (its defaults).
     pub replan: ReplanConfig,
+    /// How far ahead the robot's safety layer grows a moving obstacle's region (robot-sim's
+    /// default, [`robot_sim::Caution::Ahead`]).
+    pub safety_caution: robot_sim::Caution,
+    /// The refined planner's detour check ([`planner::plan::RefinedOptions::detour_check`];
+    /// its default, off).
+    pub detour_check: bool,
 }
 
 impl Default for DynamicParams {
@@ -183,6 +189,8 @@ impl Default for DynamicParams {
             latency_s: 0.05,
             stale_periods: 3.0,
             replan: ReplanConfig::default(),
+            safety_caution: robot_sim::Caution::default(),
+            detour_check: planner::plan::RefinedOptions::default().detour_check,
         }
     }
 }

@@ -17,7 +17,7 @@ use ipc_types::{PATH_EVADE, PATH_OK, PATH_STANDOFF, Point2, Pose2};
 use obstacle_feed::{Dynamics, ObstacleField};
 use planner::PlanError;
 use planner::replan::Replanner;
-use robot_sim::{Motion, Sim, SimParams};
+use robot_sim::{Motion, SafetyParams, Sim, SimParams};
 
 use super::config::{DynamicParams, Mode};
 use super::record::{FigureData, TrialOutput, TrialRecord};
@@ -67,15 +67,26 @@ pub fn run_dynamic(
         .unwrap_or(FALLBACK_PERIOD_S);
     let period_ticks = ((period_s / params.dt).round() as u64).max(1);
     let (start, goal) = scn.trial_endpoints(k as u64, params.clearance);
+    let defaults = SimParams::default();
     let sim_params = SimParams {
         robot_radius: params.robot_radius,
         max_path_age_ns: (params.stale_periods * period_s * 1e9) as u64,
-        ..SimParams::default()
+        safety: defaults.safety.map(|s| SafetyParams {
+            caution: params.safety_caution,
+            ..s
+        }),
+        ..defaults
     };
     let pose = Pose2::new(start.x, start.y, scn.start_heading);
     let sim = Sim::new(sim_params, pose, goal).map_err(|e| setup_err(&e))?;
     let replanner = Replanner::new(
-        planner(setup, params.clearance, params.warm_start, k as u64)?,
+        planner(
+            setup,
+            params.clearance,
+            params.warm_start,
+            k as u64,
+            params.detour_check,
+        )?,
         setup.budget,
         start,
         goal,

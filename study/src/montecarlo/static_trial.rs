@@ -5,7 +5,7 @@ use ipc_types::scenario::Scenario;
 use ipc_types::{Disc, Point2};
 use planner::optim::Budget;
 use planner::path::{PathParams, segment_distance};
-use planner::plan::{PlanError, Planner, PlannerConfig, World};
+use planner::plan::{PlanError, Planner, PlannerConfig, RefinedOptions, World};
 
 use super::config::{Contender, Mode};
 use super::record::{FigureData, TrialOutput, TrialRecord};
@@ -31,8 +31,9 @@ pub(super) fn planner(
     clearance: f64,
     warm_start: bool,
     seed: u64,
+    detour_check: bool,
 ) -> Result<Planner, PlanError> {
-    let cfg = PlannerConfig {
+    let mut cfg = PlannerConfig {
         algorithm: setup.contender.algorithm(),
         variant: setup.contender.variant(),
         agents: setup.agents,
@@ -44,6 +45,7 @@ pub(super) fn planner(
         warm_start,
         ..PlannerConfig::default()
     };
+    cfg.refined.detour_check = detour_check;
     Planner::new(cfg, seed)
 }
 
@@ -66,7 +68,13 @@ pub fn run_static(
 ) -> Result<TrialOutput, PlanError> {
     let scn = setup.scenario;
     let (start, goal) = scn.trial_endpoints(k as u64, clearance);
-    let mut planner = planner(setup, clearance, false, k as u64)?;
+    let mut planner = planner(
+        setup,
+        clearance,
+        false,
+        k as u64,
+        RefinedOptions::default().detour_check,
+    )?;
     let world = World {
         start,
         goal,
