@@ -5,18 +5,23 @@
 # depend on the machine. Keeps each set's trials.csv and report.md under OUT/seeds-N/ and
 # writes OUT/summary.txt.
 #
-#   docs/dynamic-tuning/run.sh                       # this build -> docs/dynamic-tuning/now
-#   docs/dynamic-tuning/run.sh BINARY OUT            # another montecarlo build (a baseline)
+#   docs/dynamic-tuning/run.sh                          # this build -> docs/dynamic-tuning/now
+#   docs/dynamic-tuning/run.sh - docs/dynamic-tuning/lean --lean   # with montecarlo flags
+#   docs/dynamic-tuning/run.sh BINARY OUT               # another montecarlo build (a baseline)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-bin=${1:-target/release/montecarlo}
+bin=${1:--}
 out=${2:-docs/dynamic-tuning/now}
-if [ -z "${1:-}" ]; then cargo build --release --bin montecarlo; fi
+shift $(($# < 2 ? $# : 2))
+if [ "$bin" = - ]; then
+  cargo build --release --bin montecarlo
+  bin=target/release/montecarlo
+fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for first in 100 200 300 400; do
   "$bin" --scenario scenarios/paper-dynamic.toml --algorithms refined \
-    --first-trial "$first" --trials 50 --out "$tmp/$first" >/dev/null
+    --first-trial "$first" --trials 50 --out "$tmp/$first" "$@" >/dev/null
   mkdir -p "$out/seeds-$first"
   cp "$tmp/$first/trials.csv" "$tmp/$first/report.md" "$out/seeds-$first/"
 done
