@@ -231,16 +231,14 @@ impl Planner {
             &mut self.rng,
         );
 
-        // A long way round while the exact route is much shorter (or a best that collides,
-        // which the fallback may answer with a long way round): the exact route fitted with
-        // enough handling points, built now (before the polish spends the rest of a time
+        // A long way round while the exact route is much shorter: the exact route fitted
+        // with enough handling points, built now (before the polish spends the rest of a time
         // budget) and taken at the end when it costs less.
-        let swarm_best = report.evaluate(&outcome.best_x);
         let detour = match exact_length {
             Some(x)
                 if refined
                     && self.cfg.refined.detour_check
-                    && safe::is_detour(swarm_best.length, x) =>
+                    && safe::is_detour(report.evaluate(&outcome.best_x).length, x) =>
             {
                 // The short way first; else any fit, which may still beat the swarm's.
                 [safe::detour_limit(x), f64::INFINITY]
@@ -375,12 +373,11 @@ impl Planner {
         params: PathParams,
         longest: f64,
     ) -> Option<(PathProblem, Vec<f64>, PathEval)> {
-        let bounds = self.cfg.bounds;
         safe::construct(
             &mut self.exact,
             world,
             inflated,
-            bounds,
+            self.cfg.bounds,
             params,
             params.handles,
             longest,
