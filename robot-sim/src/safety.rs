@@ -32,7 +32,7 @@
 //! moving obstacles there.
 //!
 //! **Two cautions.** That growth over the look-ahead ([`Caution::Ahead`], the default) reaches
-//! 0.22 m + 0.5 m/s × 0.65 s at the end of a period, beyond the planner's clearance and
+//! 0.22 m + 0.5 m/s × 0.7 s at the end of a period, beyond the planner's clearance and
 //! motion margin, so it stops a robot on most planned passes beside a wandering obstacle,
 //! and a stopped robot evades: on the paper-dynamic tuning seeds that is 0.66 m of evasion
 //! in a 10.45 m mean trip. [`Caution::Now`] keeps the robot's next half second out of the

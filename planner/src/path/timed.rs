@@ -13,8 +13,8 @@
 //!
 //! The weight is 1 by default (a sample in a region counts as in a collision). The lean
 //! profile counts it 0.3: the region is where an obstacle *may* be, and at full weight
-//! (`mu` = 1000) a sample a millimetre inside a region grown by 0.3 m doubles the cost of a
-//! path, so the planner drives the long way round a wandering obstacle or turns between two
+//! (`mu` = 1000) a path barely inside a region (mean violation 0.001, in a traced cycle)
+//! costs twice its length, so the planner drives the long way round a wandering obstacle or turns between two
 //! routes (docs/dynamic-tuning/README.md). The hard limit stays the inflated snapshot, which
 //! every published OK path clears.
 //!
