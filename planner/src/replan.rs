@@ -4,11 +4,12 @@
 //! and speed bound), robot state and goal — every received message validated and
 //! sequence-checked — and on each new snapshot decides what to plan ([`Intent`]):
 //!
-//! - **evade** when the robot stands still (stopped, waiting, at its goal) or is following
-//!   an evasive path, and an obstacle's predicted region reaches it within the evasion
-//!   horizon (or a directed obstacle would run it over within the look-ahead): the straight
-//!   path to the nearby point with the best predicted clearance ([`target::evasion`]),
-//!   status `PATH_EVADE`;
+//! - **evade** when the robot stands still (stopped, waiting, at its goal), is following
+//!   an evasive path, or (with [`ReplanConfig::closing_s`], off by default) moves on a
+//!   collision course with an obstacle, and an obstacle's predicted region reaches it
+//!   within the evasion horizon (or a directed obstacle would run it over within the
+//!   look-ahead): the straight path to the nearby point with the best predicted clearance
+//!   ([`target::evasion`]), status `PATH_EVADE`;
 //! - **stand off** when the goal lies inside an inflated obstacle or is walled in: a plan to
 //!   the reachable free point nearest the goal, status `PATH_STANDOFF`; the robot waits at its
 //!   end, and the next snapshot that frees the goal plans to the goal again;
@@ -73,6 +74,11 @@ pub struct ReplanConfig {
     pub timed_weight: f64,
     /// A standing robot evades when a region reaches it within this horizon (s); 0: never.
     pub evade_horizon_s: f64,
+    /// A *moving* robot on a collision course with an obstacle within this time (s; both
+    /// going straight on, an obstacle faster than the robot looked at longer in proportion,
+    /// [`target::on_collision_course`]) evades too; 0 (the default): only a standing robot
+    /// evades.
+    pub closing_s: f64,
     /// The robot's cruise speed and turn rate (evasion arrival times).
     pub agility: Agility,
     /// A standoff point keeps this much more than the clearance and the evasion reach
@@ -104,6 +110,7 @@ impl Default for ReplanConfig {
             latency_s: 0.05,
             timed_weight: 1.0,
             evade_horizon_s: 0.6,
+            closing_s: 0.0,
             agility: Agility { v: 0.5, w: 3.0 },
             standoff_margin: 0.1,
             motion_periods: 1.5,

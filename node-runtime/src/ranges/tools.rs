@@ -439,6 +439,17 @@ pub const HORIZON_S: Flag = same(&["montecarlo"], super::HORIZON_S);
 pub const MOTION_PERIODS: Flag = same(&["montecarlo"], super::MOTION_PERIODS);
 /// `montecarlo --evade-horizon-s`: the planner daemon's range.
 pub const EVADE_HORIZON_S: Flag = same(&["montecarlo"], super::EVADE_HORIZON_S);
+/// `montecarlo --closing-s`.
+pub const CLOSING_S: Flag = flag(
+    &["montecarlo"],
+    r(
+        "--closing-s",
+        "s",
+        0.0,
+        10.0,
+        "a moving robot's collision-course horizon, 0 = off",
+    ),
+);
 /// `montecarlo --early-evals`: the planner daemon's range.
 pub const EARLY_EVALS: Flag = same(&["montecarlo"], super::EARLY_EVALS);
 /// `montecarlo --lookahead-s`: the planner daemon's range.
@@ -573,6 +584,7 @@ pub const FLAGS: &[Flag] = &[
     HORIZON_S,
     MOTION_PERIODS,
     EVADE_HORIZON_S,
+    CLOSING_S,
     EARLY_EVALS,
     LOOKAHEAD_S,
     STANDOFF_MARGIN_M,

@@ -4,11 +4,11 @@
 use std::collections::VecDeque;
 
 use ipc_types::{
-    Disc, Point2, ROBOT_EVADING, ROBOT_REACHED, ROBOT_SAFETY_STOP, ROBOT_STOPPED_NO_PATH,
+    Disc, Point2, Pose2, ROBOT_EVADING, ROBOT_REACHED, ROBOT_SAFETY_STOP, ROBOT_STOPPED_NO_PATH,
     ROBOT_STOPPED_STALE, ROBOT_STOPPED_UNSAFE, ROBOT_WAITING, RobotState,
 };
 
-use super::target::{Evasion, Scene, evasion};
+use super::target::{Evasion, Scene, evasion, on_collision_course};
 use super::{Intent, Replanner, SAME_GOAL, Skip};
 use crate::plan::World;
 
@@ -49,7 +49,7 @@ impl Replanner {
         if self
             .state
             .as_ref()
-            .is_some_and(|s| standing(s) || self.evading(s))
+            .is_some_and(|s| standing(s) || self.evading(s) || self.closing(s))
             && let Some(to) = self.evasion_target()
         {
             self.last_evasion = Some(to);
@@ -176,6 +176,23 @@ impl Replanner {
         let horizon = self.cfg.evade_horizon_s;
         discs.iter().all(|d| !d.inflated(clearance).contains(p))
             && pred.worst_gap(&snap.obstacles, p, clearance, 0.0, horizon) >= 0.0
+    }
+
+    /// True when the robot moves on a collision course with an obstacle of the snapshot
+    /// within [`super::ReplanConfig::closing_s`] (never when that is 0).
+    fn closing(&self, s: &RobotState) -> bool {
+        let Some(snap) = self.snapshot.as_ref() else {
+            return false;
+        };
+        self.cfg.closing_s > 0.0
+            && on_collision_course(
+                &snap.obstacles,
+                Pose2::new(s.odom.x, s.odom.y, s.odom.theta),
+                s.v_mps,
+                self.planner.config().path.clearance,
+                self.cfg.closing_s,
+                self.cfg.agility.v,
+            )
     }
 
     /// True when the robot reports following an evasive path for the current goal.

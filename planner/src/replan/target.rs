@@ -106,6 +106,40 @@ pub fn linear_reach(m: &MovingDisc, q: Point2, reach: f64, from: f64, horizon: f
     (t <= horizon).then_some(from + t)
 }
 
+/// True when the robot at `pose`, driving straight on at `v` (m/s, negative: backwards),
+/// comes within `clearance` (m) of an obstacle's edge within `within` seconds, each obstacle
+/// going straight on with its velocity estimate. An obstacle faster than `cruise` (m/s, the
+/// robot's top speed) is looked at that many times longer: the robot cannot outrun it, so
+/// it must step aside sooner. With zero velocities (a feed that sends only a bound) only the
+/// robot moves. Closest approach of the relative motion, in closed form.
+pub fn on_collision_course(
+    obstacles: &[MovingDisc],
+    pose: Pose2,
+    v: f64,
+    clearance: f64,
+    within: f64,
+    cruise: f64,
+) -> bool {
+    let (rvx, rvy) = (v * pose.theta.cos(), v * pose.theta.sin());
+    obstacles.iter().any(|m| {
+        let (dx, dy) = (m.disc.x - pose.x, m.disc.y - pose.y);
+        let (vx, vy) = (m.vx - rvx, m.vy - rvy);
+        let a = vx * vx + vy * vy;
+        let stretch = if cruise > 0.0 {
+            (m.speed() / cruise).max(1.0)
+        } else {
+            1.0
+        };
+        let t = if a > 0.0 {
+            (-(dx * vx + dy * vy) / a).clamp(0.0, within * stretch)
+        } else {
+            0.0
+        };
+        let (cx, cy) = (dx + vx * t, dy + vy * t);
+        cx * cx + cy * cy < (m.disc.r + clearance) * (m.disc.r + clearance)
+    })
+}
+
 /// The world an evasion is chosen in: the prediction, the obstacles, the clearance and the
 /// bounds.
 #[derive(Debug, Clone, Copy)]
@@ -371,6 +405,33 @@ mod tests {
         let e = evasion(&directed, pose, GOAL, AGILE, 0.6, None).unwrap();
         assert!(e.to.y.abs() >= 0.8, "beside the track: {:?}", e.to);
         assert!(e.gap >= 0.0);
+    }
+
+    #[test]
+    fn a_collision_course_by_hand() {
+        // Robot at the origin heading +x at 0.5 m/s; a disc of radius 0.5 whose edge is 1.2 m
+        // ahead, coming at 0.5 m/s: the gap closes at 1 m/s, to the 0.3 m clearance in 0.9 s.
+        let pose = Pose2::new(0.0, 0.0, 0.0);
+        let head_on = [MovingDisc::new(Disc::new(1.7, 0.0, 0.5), -0.5, 0.0)];
+        assert!(on_collision_course(&head_on, pose, 0.5, 0.3, 1.0, 0.5));
+        assert!(!on_collision_course(&head_on, pose, 0.5, 0.3, 0.8, 0.5));
+        // Standing, the gap closes at 0.5 m/s only: 1.8 s.
+        assert!(!on_collision_course(&head_on, pose, 0.0, 0.3, 1.0, 0.5));
+        // Backing away at 0.5 m/s: never.
+        assert!(!on_collision_course(&head_on, pose, -0.5, 0.3, 10.0, 0.5));
+        // Passing 0.9 m wide (centre line 1.4 m off, reach 0.8 m): never.
+        let wide = [MovingDisc::new(Disc::new(1.7, 1.4, 0.5), -0.5, 0.0)];
+        assert!(!on_collision_course(&wide, pose, 0.5, 0.3, 10.0, 0.5));
+        // A still disc the robot drives at (a feed without velocities): 1.2 m at 0.5 m/s,
+        // 1.8 s to the clearance.
+        let still = [MovingDisc::still(Disc::new(1.7, 0.0, 0.5))];
+        assert!(on_collision_course(&still, pose, 0.5, 0.3, 1.9, 0.5));
+        assert!(!on_collision_course(&still, pose, 0.5, 0.3, 1.7, 0.5));
+        // An obstacle twice as fast as the robot is looked at twice as long: 3 m of gap
+        // closing at 1.5 m/s is 2 s, beyond 1.2 s but within 2 x 1.2 s.
+        let fast = [MovingDisc::new(Disc::new(3.8, 0.0, 0.5), -1.0, 0.0)];
+        assert!(on_collision_course(&fast, pose, 0.5, 0.3, 1.2, 0.5));
+        assert!(!on_collision_course(&fast, pose, 0.5, 0.3, 1.2, 0.0));
     }
 
     #[test]

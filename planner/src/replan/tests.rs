@@ -491,3 +491,39 @@ fn a_directed_obstacle_makes_the_robot_at_its_goal_step_aside_four_seconds_ahead
     // Reach 0.5 + 0.3 m: the centre 2.4 m away is reached in 4 s at 0.4 m/s.
     assert!(x > 6.0 + 2.3, "evaded only with the disc at x = {x}");
 }
+
+#[test]
+fn a_moving_robot_on_a_collision_course_evades_only_with_the_closing_horizon() {
+    // The robot drives +x at 0.5 m/s from (0, 2); a disc of radius 0.5 has its edge 0.5 m
+    // ahead, within the clearance and the 0.3 m its bound covers over the evasion horizon.
+    let snap = |vx: f64| {
+        let mut snap = ObstacleSnapshot::from_slice(header(0), &[])
+            .unwrap()
+            .with_motion(0.2, 0.5);
+        snap.set_moving(&[MovingDisc::new(Disc::new(1.0, 2.0, 0.5), vx, 0.0)])
+            .unwrap();
+        snap
+    };
+    let driving = RobotState {
+        v_mps: 0.5,
+        ..state(1, 0.0, 2.0, 0, 0)
+    };
+    let intent = |closing_s: f64, vx: f64| {
+        let mut sut = replanner().with_config(ReplanConfig {
+            closing_s,
+            ..ReplanConfig::default()
+        });
+        sut.accept_snapshot(&snap(vx), NOW).unwrap();
+        sut.accept_state(&driving, NOW).unwrap();
+        sut.plan().unwrap().intent
+    };
+    // Coming at the robot at 0.5 m/s: 0.2 m to the clearance at 1 m/s, 0.2 s.
+    let Intent::Evade { to } = intent(0.3, -0.5) else {
+        panic!("a robot on a collision course evades");
+    };
+    assert!(to.x < 0.5, "not on into the obstacle: {to:?}");
+    // Going away as fast as the robot follows: no collision course, no evasion.
+    assert!(!matches!(intent(0.3, 0.5), Intent::Evade { .. }));
+    // Without the horizon a moving robot is left to the planner's path.
+    assert!(!matches!(intent(0.0, -0.5), Intent::Evade { .. }));
+}

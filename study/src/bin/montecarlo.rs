@@ -110,6 +110,11 @@ struct Args {
     /// Dynamic: the daemon's evasion horizon (s, 0 = never evade) [default: the daemon's].
     #[arg(long, value_parser = real(&range::EVADE_HORIZON_S), allow_hyphen_values = true)]
     evade_horizon_s: Option<f64>,
+    /// Dynamic: a moving robot on a collision course with an obstacle within this time
+    /// evades (s, 0 = only a standing robot does; docs/dynamic-tuning/README.md) [default:
+    /// 0].
+    #[arg(long, value_parser = real(&range::CLOSING_S), allow_hyphen_values = true)]
+    closing_s: Option<f64>,
     /// Dynamic: the daemon's early paths (evaluations, 0 = none) [default: the daemon's].
     #[arg(long, value_parser = int::<u64>(&range::EARLY_EVALS))]
     early_evals: Option<u64>,
@@ -254,6 +259,7 @@ fn dynamic_defaults(a: &Args) -> DynamicParams {
             latency_s,
             timed_weight,
             gap_left,
+            closing_s: a.closing_s.unwrap_or(r.closing_s),
             horizon_s: a.horizon_s.unwrap_or(r.horizon_s),
             motion_periods: a.motion_periods.unwrap_or(r.motion_periods),
             evade_horizon_s: a.evade_horizon_s.unwrap_or(r.evade_horizon_s),

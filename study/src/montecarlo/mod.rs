@@ -107,6 +107,7 @@ fn run_json(study: &Study, wall_s: Option<f64>) -> serde_json::Value {
             "safety_caution": format!("{:?}", d.safety_caution).to_lowercase(),
             "timed_weight": d.replan.timed_weight,
             "gap_left": d.replan.gap_left,
+            "closing_s": d.replan.closing_s,
             "detour_check": d.detour_check,
         },
         "modes": modes,
