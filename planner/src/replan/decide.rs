@@ -187,7 +187,7 @@ impl Replanner {
         self.cfg.closing_s > 0.0
             && on_collision_course(
                 &snap.obstacles,
-                Pose2::new(s.odom.x, s.odom.y, s.odom.theta),
+                Pose2::from(s.odom),
                 s.v_mps,
                 self.planner.config().path.clearance,
                 self.cfg.closing_s,

@@ -111,7 +111,7 @@ pub fn linear_reach(m: &MovingDisc, q: Point2, reach: f64, from: f64, horizon: f
 /// going straight on with its velocity estimate. An obstacle faster than `cruise` (m/s, the
 /// robot's top speed) is looked at that many times longer: the robot cannot outrun it, so
 /// it must step aside sooner. With zero velocities (a feed that sends only a bound) only the
-/// robot moves. Closest approach of the relative motion, in closed form.
+/// robot moves. [`linear_reach`] of the obstacle's motion relative to the robot.
 pub fn on_collision_course(
     obstacles: &[MovingDisc],
     pose: Pose2,
@@ -122,21 +122,14 @@ pub fn on_collision_course(
 ) -> bool {
     let (rvx, rvy) = (v * pose.theta.cos(), v * pose.theta.sin());
     obstacles.iter().any(|m| {
-        let (dx, dy) = (m.disc.x - pose.x, m.disc.y - pose.y);
-        let (vx, vy) = (m.vx - rvx, m.vy - rvy);
-        let a = vx * vx + vy * vy;
         let stretch = if cruise > 0.0 {
             (m.speed() / cruise).max(1.0)
         } else {
             1.0
         };
-        let t = if a > 0.0 {
-            (-(dx * vx + dy * vy) / a).clamp(0.0, within * stretch)
-        } else {
-            0.0
-        };
-        let (cx, cy) = (dx + vx * t, dy + vy * t);
-        cx * cx + cy * cy < (m.disc.r + clearance) * (m.disc.r + clearance)
+        let relative = MovingDisc::new(m.disc, m.vx - rvx, m.vy - rvy);
+        let reach = m.disc.r + clearance;
+        linear_reach(&relative, pose.position(), reach, 0.0, within * stretch).is_some()
     })
 }
 
