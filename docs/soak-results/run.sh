@@ -1,6 +1,8 @@
 #!/bin/bash
-# Regenerates docs/soak-results/ (about 29 minutes): the 10-minute soaks on paper-dynamic
-# with its 4 obstacles and with 24, the pinned run, and the 64-obstacle and 50 ms-period runs.
+# Regenerates docs/soak-results/ (about 49 minutes): the 10-minute soaks on paper-dynamic
+# with its 4 obstacles and with 24, the pinned run, the 64-obstacle and 50 ms-period runs, and
+# the two 10-minute soaks of the lean profile with the closing horizon (not the default:
+# docs/dynamic-tuning/README.md). `run.sh NAME` runs one of them.
 # The 10-minute runs check issue 11's limits (0 contacts, <= 2 % of final paths not OK, early
 # path p99 <= 10 ms, final path p99 <= budget + 2 ms): their exit status says whether they held. Run on a quiet machine; each run writes
 # <name>/soak.json, <name>/latency.svg and <name>/output.txt (the printed table).
@@ -28,3 +30,5 @@ want obst64-b20 && run obst64-b20 --duration-s 60 --obstacles 64 --budget-ms 20
 want p50-b50 && run p50-b50 --duration-s 60 --period-ms 50
 want p50-b30 && run p50-b30 --duration-s 60 --period-ms 50 --budget-ms 30
 want p50-b20 && run p50-b20 --duration-s 60 --period-ms 50 --budget-ms 20
+want lean-closing-ten && run lean-closing-ten --duration-s 600 --lean --closing-s 0.3 $SAFE --max-not-ok-pct 2
+want lean-closing-obst24 && run lean-closing-obst24 --duration-s 600 --obstacles 24 --lean --closing-s 0.3 $SAFE

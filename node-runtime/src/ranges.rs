@@ -195,6 +195,17 @@ pub const EVADE_HORIZON_S: Flag = flag(
         "a standing robot evades threats this close; 0 never",
     ),
 );
+/// `planner-daemon --closing-s`.
+pub const CLOSING_S: Flag = flag(
+    &["planner-daemon"],
+    r(
+        "--closing-s",
+        "s",
+        0.0,
+        10.0,
+        "a moving robot's collision-course horizon, 0 = off",
+    ),
+);
 /// `planner-daemon --standoff-margin-m`.
 pub const STANDOFF_MARGIN_M: Flag = flag(
     &["planner-daemon"],
@@ -350,6 +361,7 @@ pub const FLAGS: &[Flag] = &[
     HORIZON_S,
     PREDICTION_CAP_M,
     EVADE_HORIZON_S,
+    CLOSING_S,
     STANDOFF_MARGIN_M,
     LOOKAHEAD_S,
     EARLY_EVALS,
@@ -377,6 +389,8 @@ pub const UNRANGED: &[(&str, &str)] = &[
     ("--algorithm", "one of hybrid, hho, avoa, woa, gwo, sca"),
     ("--variant", "paper or refined"),
     ("--prediction", "bound or velocity"),
+    ("--caution", "ahead or now"),
+    ("--lean", "a switch"),
     ("--json", "a switch"),
     ("--help", "a switch"),
     ("--version", "a switch"),

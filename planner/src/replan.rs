@@ -121,6 +121,26 @@ impl Default for ReplanConfig {
     }
 }
 
+/// The lean profile's weight of the time-aware cost ([`ReplanConfig::lean`]).
+pub const LEAN_TIMED_WEIGHT: f64 = 0.3;
+/// The lean profile's share of a gap that motion margins leave open ([`ReplanConfig::lean`]).
+pub const LEAN_GAP_LEFT: f64 = 0.5;
+
+impl ReplanConfig {
+    /// The planner's side of the lean profile (`docs/dynamic-tuning/README.md`): the
+    /// time-aware cost weighs [`LEAN_TIMED_WEIGHT`] and motion margins leave
+    /// [`LEAN_GAP_LEFT`] of an open gap open; the rest of `self` is kept. With the robot's
+    /// `Caution::Now` safety layer and the refined planner's detour check it drives shorter
+    /// trips than the default and has more contacts, so it is an option, not the default.
+    pub fn lean(self) -> Self {
+        Self {
+            timed_weight: LEAN_TIMED_WEIGHT,
+            gap_left: LEAN_GAP_LEFT,
+            ..self
+        }
+    }
+}
+
 /// The goal being planned to.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GoalTarget {

@@ -6,15 +6,16 @@ use tools::proc::{Proc, bin, unique_name};
 
 use crate::support::scenario;
 
-#[test]
-fn launch_json_summary_on_static_scenario() {
+/// `launch --json` on `scenario` with `extra` flags: its summary, once it has finished.
+fn launch(scenario_file: &str, extra: &[&str]) -> (serde_json::Value, String) {
     let mut cmd = Command::new(bin("launch"));
     // Under `cargo test` the daemons are built already; without this, launch would run its
     // own `cargo build -p ...`, whose feature set differs from the test build's and rebuilds.
     cmd.env_remove("CARGO");
     cmd.arg("--scenario")
-        .arg(scenario("paper-static.toml"))
+        .arg(scenario(scenario_file))
         .args(["--json", "--timeout-s", "60"])
+        .args(extra)
         .args(["--namespace", &unique_name("e2e_launch")])
         .args(["--iox-prefix", &unique_name("iox_launch")]);
     let _machine = crate::support::exclusive();
@@ -28,6 +29,13 @@ fn launch_json_summary_on_static_scenario() {
         .find(|l| l.starts_with('{'))
         .unwrap_or_else(|| panic!("no JSON line in {out:?}"));
     let v: serde_json::Value = serde_json::from_str(line).expect("valid JSON");
+    assert!(status.success(), "launch exit {status:?}: {out:?}");
+    (v, line.clone())
+}
+
+#[test]
+fn launch_json_summary_on_static_scenario() {
+    let (v, line) = launch("paper-static.toml", &[]);
     for key in [
         "reached",
         "time_to_goal_s",
@@ -43,7 +51,15 @@ fn launch_json_summary_on_static_scenario() {
         assert!(v.get(key).is_some(), "summary lacks {key}: {line}");
     }
     assert_eq!(v["reached"], true, "{line}");
-    assert!(status.success(), "launch exit {status:?}");
     assert_eq!(v["collisions"], 0);
     assert!(v["driven_length_m"].as_f64().unwrap() > 7.0);
+}
+
+/// The lean profile and the closing horizon reach the daemons (each would exit 2 on a flag
+/// it does not take, and launch with it), and the robot still gets there.
+#[test]
+fn launch_with_the_lean_profile_and_the_closing_horizon_reaches_the_goal() {
+    let (v, line) = launch("paper-static.toml", &["--lean", "--closing-s", "0.3"]);
+    assert_eq!(v["reached"], true, "{line}");
+    assert_eq!(v["collisions"], 0, "{line}");
 }

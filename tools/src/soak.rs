@@ -332,6 +332,8 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
         obstacles: cfg.obstacles,
         max_step: cfg.max_step,
         seed: cfg.system.seed,
+        lean: cfg.system.lean,
+        closing_s: cfg.system.closing_s,
         pin_planner: cfg.system.pin_cpu[1],
         pin_others: cfg.system.pin_cpu[2],
         cpus: std::thread::available_parallelism().map_or(0, usize::from),

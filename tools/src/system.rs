@@ -24,6 +24,11 @@ pub struct SystemConfig {
     pub seed: u64,
     /// Planner time budget (ms).
     pub budget_ms: f64,
+    /// The lean profile: `planner-daemon --lean` and `robot-sim --caution now`
+    /// (docs/dynamic-tuning/README.md).
+    pub lean: bool,
+    /// `planner-daemon --closing-s` (s; 0: not passed, the daemon's default, off).
+    pub closing_s: f64,
     /// Extra arguments per daemon: feed, planner, sim.
     pub extra: [Vec<String>; 3],
     /// Echo the children's output to our stderr.
@@ -79,6 +84,8 @@ impl SystemConfig {
             prefix: None,
             seed: 0,
             budget_ms: 50.0,
+            lean: false,
+            closing_s: 0.0,
             extra: Default::default(),
             echo: false,
             ready_timeout: Duration::from_secs(20),
@@ -146,8 +153,18 @@ impl SystemConfig {
             1 => {
                 cmd.args(["--seed", &self.seed.to_string()]);
                 cmd.args(["--budget-ms", &self.budget_ms.to_string()]);
+                if self.lean {
+                    cmd.arg("--lean");
+                }
+                if self.closing_s > 0.0 {
+                    cmd.args(["--closing-s", &self.closing_s.to_string()]);
+                }
             }
-            _ => {}
+            _ => {
+                if self.lean {
+                    cmd.args(["--caution", "now"]);
+                }
+            }
         }
         cmd.args(&self.extra[index]);
         if self.detach {
@@ -295,12 +312,13 @@ mod tests {
         cfg.prefix = Some("pfx_".into());
         cfg.budget_ms = 20.0;
         cfg.extra[0] = vec!["--period-ms".into(), "50".into()];
-        let args = |i: usize| -> Vec<String> {
+        let args_of = |cfg: &SystemConfig, i: usize| -> Vec<String> {
             cfg.command(i)
                 .get_args()
                 .map(|a| a.to_string_lossy().into_owned())
                 .collect()
         };
+        let args = |i: usize| args_of(&cfg, i);
         let feed = args(0);
         assert!(
             feed.windows(2).any(|w| w == ["--period-ms", "50"]),
@@ -313,5 +331,20 @@ mod tests {
             "{planner:?}"
         );
         assert!(!args(2).iter().any(|a| a == "--budget-ms"));
+        for i in 0..3 {
+            let a = args(i);
+            assert!(
+                !a.iter()
+                    .any(|a| a == "--lean" || a == "--closing-s" || a == "--caution"),
+                "the default profile passes none of its flags: {a:?}"
+            );
+        }
+        cfg.lean = true;
+        cfg.closing_s = 0.3;
+        let args = |i: usize| args_of(&cfg, i);
+        assert!(args(1).iter().any(|a| a == "--lean"));
+        assert!(args(1).windows(2).any(|w| w == ["--closing-s", "0.3"]));
+        assert!(args(2).windows(2).any(|w| w == ["--caution", "now"]));
+        assert!(!args(0).iter().any(|a| a == "--lean" || a == "--caution"));
     }
 }

@@ -439,17 +439,9 @@ pub const HORIZON_S: Flag = same(&["montecarlo"], super::HORIZON_S);
 pub const MOTION_PERIODS: Flag = same(&["montecarlo"], super::MOTION_PERIODS);
 /// `montecarlo --evade-horizon-s`: the planner daemon's range.
 pub const EVADE_HORIZON_S: Flag = same(&["montecarlo"], super::EVADE_HORIZON_S);
-/// `montecarlo --closing-s`.
-pub const CLOSING_S: Flag = flag(
-    &["montecarlo"],
-    r(
-        "--closing-s",
-        "s",
-        0.0,
-        10.0,
-        "a moving robot's collision-course horizon, 0 = off",
-    ),
-);
+/// `montecarlo --closing-s`, `launch --closing-s`, `soak --closing-s`: the planner daemon's
+/// range.
+pub const CLOSING_S: Flag = same(&["montecarlo", "launch", "soak"], super::CLOSING_S);
 /// `montecarlo --early-evals`: the planner daemon's range.
 pub const EARLY_EVALS: Flag = same(&["montecarlo"], super::EARLY_EVALS);
 /// `montecarlo --lookahead-s`: the planner daemon's range.

@@ -236,20 +236,15 @@ fn config(a: &Args) -> Result<StudyConfig, String> {
     Ok(cfg)
 }
 
-/// The lean profile's weight of the time-aware cost (`--lean`).
-const LEAN_TIMED_WEIGHT: f64 = 0.3;
-/// The lean profile's share of a gap that motion margins leave open (`--lean`).
-const LEAN_GAP_LEFT: f64 = 0.5;
-
 /// The daemon's reaction to moving obstacles, with the flags that override it.
 fn dynamic_defaults(a: &Args) -> DynamicParams {
     let d = DynamicParams::default();
     let latency_s = a.latency_ms.map_or(d.latency_s, |ms| ms / 1e3);
     let r = d.replan;
-    let (safety_caution, timed_weight, gap_left) = if a.lean {
-        (robot_sim::Caution::Now, LEAN_TIMED_WEIGHT, LEAN_GAP_LEFT)
+    let (safety_caution, r) = if a.lean {
+        (robot_sim::Caution::Now, r.lean())
     } else {
-        (d.safety_caution, r.timed_weight, r.gap_left)
+        (d.safety_caution, r)
     };
     DynamicParams {
         latency_s,
@@ -257,8 +252,6 @@ fn dynamic_defaults(a: &Args) -> DynamicParams {
         detour_check: a.lean || d.detour_check,
         replan: ReplanConfig {
             latency_s,
-            timed_weight,
-            gap_left,
             closing_s: a.closing_s.unwrap_or(r.closing_s),
             horizon_s: a.horizon_s.unwrap_or(r.horizon_s),
             motion_periods: a.motion_periods.unwrap_or(r.motion_periods),

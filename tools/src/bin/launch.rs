@@ -3,8 +3,10 @@
 //!
 //! ```text
 //! cargo run --release --bin launch -- [--scenario FILE] [--budget-ms MS] [--seed K] [--timeout-s S] [--json]
-//!     [--record FILE.mcap] [--svg FILE.svg] [--split [--port PORT]]
+//!     [--record FILE.mcap] [--svg FILE.svg] [--split [--port PORT]] [--lean] [--closing-s S]
 //! ```
+//! `--lean` runs the lean profile (`planner-daemon --lean`, `robot-sim --caution now`) and
+//! `--closing-s` the planner's collision-course horizon (docs/dynamic-tuning/README.md).
 //! `--split` runs the system as two iceoryx2 domains on this machine, as it would run on two
 //! hosts: the feed and the planner in `<P>planner_`, the simulator in `<P>robot_` (`P` the
 //! `--iox-prefix`, default `replan_`), a `bridge` in each, linked by Zenoh over
@@ -67,6 +69,14 @@ struct Args {
     /// The loopback TCP port of the Zenoh link of --split.
     #[arg(long, default_value_t = 7447, requires = "split", value_parser = int::<u16>(&range::PORT))]
     port: u16,
+    /// The lean profile: `planner-daemon --lean` and `robot-sim --caution now` (shorter
+    /// trips, more contacts: docs/dynamic-tuning/README.md).
+    #[arg(long)]
+    lean: bool,
+    /// A moving robot on a collision course with an obstacle within this time evades
+    /// (`planner-daemon --closing-s`; s, 0 = off).
+    #[arg(long, default_value_t = 0.0, value_parser = real(&range::CLOSING_S), allow_hyphen_values = true)]
+    closing_s: f64,
 }
 
 /// Draws the recording `file` into `svg`.
@@ -110,6 +120,8 @@ fn main() -> ExitCode {
         });
     }
     cfg.seed = args.seed;
+    cfg.lean = args.lean;
+    cfg.closing_s = args.closing_s;
     cfg.budget_ms = args.budget_ms;
     cfg.echo = args.verbose;
     // --svg without --record draws from a temporary recording, removed afterwards.

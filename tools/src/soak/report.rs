@@ -98,6 +98,10 @@ pub struct RunInfo {
     pub max_step: Option<f64>,
     /// Seed of the feed and the planner.
     pub seed: u64,
+    /// The lean profile (`planner-daemon --lean`, `robot-sim --caution now`).
+    pub lean: bool,
+    /// `planner-daemon --closing-s` (s; 0: off).
+    pub closing_s: f64,
     /// CPU the planner was pinned to.
     pub pin_planner: Option<usize>,
     /// CPU the feed, the simulator and the monitor were pinned to.
@@ -473,7 +477,7 @@ pub fn table(r: &Report) -> String {
     let run = &r.run;
     let _ = writeln!(
         s,
-        "soak {} ({}): {:.0} s, {}; budget {} ms, period {} ms, {} obstacles{}",
+        "soak {} ({}): {:.0} s, {}; budget {} ms, period {} ms, {} obstacles{}{}",
         run.namespace,
         run.scenario,
         run.elapsed_s,
@@ -481,6 +485,12 @@ pub fn table(r: &Report) -> String {
         run.budget_ms,
         run.period_ms,
         run.obstacles,
+        match (run.lean, run.closing_s > 0.0) {
+            (false, false) => String::new(),
+            (true, false) => ", lean profile".into(),
+            (false, true) => format!(", closing horizon {} s", run.closing_s),
+            (true, true) => format!(", lean profile, closing horizon {} s", run.closing_s),
+        },
         run.pin_planner
             .map_or(String::new(), |c| format!(", planner pinned to CPU {c}"))
             + &run

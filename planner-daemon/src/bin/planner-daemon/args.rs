@@ -9,6 +9,7 @@ use ipc_types::scenario::Scenario;
 use node_runtime::cli::NodeArgs;
 use node_runtime::ranges::{self, int, real};
 use planner::optim::Budget;
+use planner::plan::PlannerConfig;
 use planner::replan::{Model, ReplanConfig};
 use planner_daemon::flags::PlannerFlags;
 
@@ -66,6 +67,16 @@ pub struct Args {
     /// 1000000).
     #[arg(long, default_value_t = 3, value_parser = int::<u32>(&ranges::PLANNER_STALE_PERIODS))]
     pub stale_periods: u32,
+    /// The planner's side of the lean profile: the time-aware cost weighs 0.3, motion margins
+    /// leave half of an open gap open, the refined planner checks for detours. Shorter trips
+    /// and more contacts (docs/dynamic-tuning/README.md); pair it with `robot-sim --caution
+    /// now`, as `launch --lean` does.
+    #[arg(long)]
+    pub lean: bool,
+    /// A moving robot on a collision course with an obstacle within this time evades too (s,
+    /// 0 to 10; 0: only a standing robot evades; docs/dynamic-tuning/README.md).
+    #[arg(long, default_value_t = 0.0, value_parser = real(&ranges::CLOSING_S), allow_hyphen_values = true)]
+    pub closing_s: f64,
 }
 
 fn parse_model(s: &str) -> Result<Model, String> {
@@ -81,7 +92,7 @@ fn parse_model(s: &str) -> Result<Model, String> {
 impl Args {
     /// How the replanner reacts to moving obstacles.
     pub fn replan_config(&self) -> ReplanConfig {
-        ReplanConfig {
+        let config = ReplanConfig {
             latency_s: self.budget_ms / 1e3,
             model: self.prediction,
             cap: self.prediction_cap_m,
@@ -91,8 +102,18 @@ impl Args {
             motion_periods: self.motion_periods,
             early_evals: self.early_evals,
             lookahead_s: self.lookahead_s,
+            closing_s: self.closing_s,
             ..ReplanConfig::default()
-        }
+        };
+        if self.lean { config.lean() } else { config }
+    }
+
+    /// The planner's configuration for `scenario` at `clearance`: the planner flags', with
+    /// the detour check of `--lean`.
+    pub fn planner_config(&self, scenario: &Scenario, clearance: f64) -> PlannerConfig {
+        let mut config = self.planner.config(scenario, clearance, true);
+        config.refined.detour_check |= self.lean;
+        config
     }
 
     /// The planning budget of one cycle.
@@ -137,7 +158,7 @@ mod tests {
 
     #[test]
     fn out_of_range_values_are_rejected_naming_the_flag() {
-        let cases: [&[&str]; 11] = [
+        let cases: [&[&str]; 13] = [
             &["--motion-periods", "-1"],
             &["--motion-periods", "nan"],
             &["--budget-ms", "0"],
@@ -149,12 +170,40 @@ mod tests {
             &["--prediction", "psychic"],
             &["--evade-horizon-s", "-1"],
             &["--early-evals", "2000000"],
+            &["--closing-s", "-0.1"],
+            &["--closing-s", "inf"],
         ];
         for case in cases {
             let err = parse(case).unwrap_err();
             assert_eq!(err.exit_code(), 2, "{case:?}");
             assert!(err.to_string().contains(case[0]), "{case:?}: {err}");
         }
+    }
+
+    #[test]
+    fn lean_and_the_closing_horizon_are_the_librarys() {
+        let sut = parse(&["--lean", "--closing-s", "0.3"]).unwrap();
+        assert_eq!(
+            sut.replan_config(),
+            ReplanConfig {
+                closing_s: 0.3,
+                ..ReplanConfig::default()
+            }
+            .lean()
+        );
+        let scenario = Scenario::load("../scenarios/paper-dynamic.toml").expect("it loads");
+        let lean = sut.planner_config(&scenario, 0.3);
+        assert!(lean.refined.detour_check, "--lean checks for detours");
+        let default = parse(&[]).unwrap().planner_config(&scenario, 0.3);
+        assert!(!default.refined.detour_check);
+        assert_eq!(
+            PlannerConfig {
+                refined: default.refined.clone(),
+                ..lean
+            },
+            default,
+            "nothing else changes"
+        );
     }
 
     #[test]

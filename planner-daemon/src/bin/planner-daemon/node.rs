@@ -38,10 +38,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let scenario = args.node.load_scenario()?;
     let namespace = args.node.namespace(&scenario)?;
     let clearance = args.planner.clearance_or(ROBOT_CLEARANCE);
-    let planner = Planner::new(
-        args.planner.config(&scenario, clearance, true),
-        args.planner.seed,
-    )?;
+    let planner = Planner::new(args.planner_config(&scenario, clearance), args.planner.seed)?;
     let replanner = Replanner::new(planner, args.budget(), scenario.start, scenario.goal)
         .with_config(args.replan_config());
     let stale_after = args.stale_after(&scenario);

@@ -12,7 +12,7 @@ use ipc_types::scenario::Scenario;
 use ipc_types::{Point2, Pose2, STATIC_PERIOD_S};
 use node_runtime::cli::NodeArgs;
 use node_runtime::ranges::{self, int, real};
-use robot_sim::{EncoderNoise, SimParams};
+use robot_sim::{Caution, EncoderNoise, SafetyParams, SimParams};
 
 /// Simulates the differential-drive robot: follows the latest planned path at a fixed
 /// sampling time, simulates wheel encoders, and publishes odometry, ground truth, status
@@ -49,6 +49,20 @@ pub struct Args {
     /// Encoder ticks per wheel revolution (1 to 1000000).
     #[arg(long, default_value_t = 1024, value_parser = int::<u32>(&ranges::TICKS_PER_REV))]
     pub ticks_per_rev: u32,
+    /// How far ahead the safety layer grows a moving obstacle's region: ahead (by each step
+    /// of its look-ahead, the default) or now (where the speed bound reaches since the
+    /// snapshot: the lean profile's, shorter trips and more contacts; see
+    /// docs/dynamic-tuning/README.md).
+    #[arg(long, default_value = "ahead", value_parser = parse_caution)]
+    pub caution: Caution,
+}
+
+fn parse_caution(s: &str) -> Result<Caution, String> {
+    match s {
+        "ahead" => Ok(Caution::Ahead),
+        "now" => Ok(Caution::Now),
+        other => Err(format!("unknown caution '{other}' (expected ahead or now)")),
+    }
 }
 
 /// Everything the simulator's node needs, validated.
@@ -89,6 +103,13 @@ impl SimConfig {
             robot_radius: args.robot_radius,
             max_path_age_ns: (max_age_s * 1e9) as u64,
             ..SimParams::default()
+        };
+        let params = SimParams {
+            safety: params.safety.map(|s| SafetyParams {
+                caution: args.caution,
+                ..s
+            }),
+            ..params
         };
         Ok(Self {
             start: Pose2::new(scenario.start.x, scenario.start.y, scenario.start_heading),
@@ -132,6 +153,7 @@ mod tests {
             &["--period-ms", "0.5"],
             &["--goal", "1,2,3"],
             &["--namespace", ""],
+            &["--caution", "sideways"],
         ] {
             assert_eq!(args(bad).unwrap_err().exit_code(), 2, "{bad:?}");
         }
@@ -147,6 +169,18 @@ mod tests {
         assert_eq!(c.params.max_path_age_ns, 600_000_000);
         assert_eq!((c.params.robot_radius, c.params.ticks_per_rev), (0.2, 1024));
         assert_eq!(c.params.noise, EncoderNoise::default());
+        assert_eq!(c.params.safety, SimParams::default().safety);
+        let lean = config(&["--scenario", DYNAMIC, "--caution", "now"]).unwrap();
+        let layer = lean.params.safety.expect("the layer stays on");
+        assert_eq!(layer.caution, Caution::Now);
+        assert_eq!(
+            SafetyParams {
+                caution: Caution::Ahead,
+                ..layer
+            },
+            SafetyParams::default(),
+            "only the caution changes"
+        );
     }
 
     #[test]

@@ -35,6 +35,8 @@ fn report(latency_ms: &[u64], overruns: u64, growth: i64, shm_growth: i64) -> Re
             obstacles: 4,
             max_step: None,
             seed: 0,
+            lean: false,
+            closing_s: 0.0,
             pin_planner: Some(1),
             pin_others: None,
             cpus: 2,
@@ -233,4 +235,18 @@ fn table_and_json_carry_every_figure() {
         assert!(v.get(key).is_some(), "{key}");
     }
     assert_eq!(v["latency_ms"]["percentiles"].as_array().unwrap().len(), 12);
+    assert_eq!(
+        (v["run"]["lean"].as_bool(), v["run"]["closing_s"].as_f64()),
+        (Some(false), Some(0.0))
+    );
+    assert!(
+        !table(&r).contains("profile"),
+        "the default profile is not named"
+    );
+    (r.run.lean, r.run.closing_s) = (true, 0.3);
+    assert!(
+        table(&r).contains("obstacles, lean profile, closing horizon 0.3 s"),
+        "{}",
+        table(&r)
+    );
 }
