@@ -19,13 +19,34 @@ const NOW: u64 = 1_000_000_000;
 const START: Point2 = Point2::new(-8.0, -8.0);
 const GOAL: Point2 = Point2::new(8.0, 8.0);
 
-fn snapshot(seq: u64, extra: Option<Disc>) -> ObstacleSnapshot {
-    let mut discs = vec![
+/// paper-dynamic's four obstacles, each with a velocity estimate.
+fn paper() -> Vec<MovingDisc> {
+    vec![
         MovingDisc::new(Disc::new(-2.0, -4.0, 1.0), 0.1, 0.05),
         MovingDisc::new(Disc::new(-2.0, 2.0, 1.5), -0.05, 0.1),
         MovingDisc::new(Disc::new(1.0, 0.0, 1.2), 0.0, -0.1),
         MovingDisc::new(Disc::new(-6.0, 0.0, 0.8), 0.1, 0.0),
-    ];
+    ]
+}
+
+/// The 24 obstacles of `scenarios/dyn-obst24.toml` (the soak's `--obstacles 24` field),
+/// with velocity estimates of 0.1 m/s in turning directions.
+fn obst24() -> Vec<MovingDisc> {
+    let scenario = ipc_types::scenario::Scenario::load("../scenarios/dyn-obst24.toml")
+        .expect("scenarios/dyn-obst24.toml loads");
+    scenario
+        .obstacles
+        .iter()
+        .enumerate()
+        .map(|(k, d)| {
+            let a = k as f64;
+            MovingDisc::new(*d, 0.1 * a.cos(), 0.1 * a.sin())
+        })
+        .collect()
+}
+
+fn snapshot(seq: u64, field: &[MovingDisc], extra: Option<Disc>) -> ObstacleSnapshot {
+    let mut discs = field.to_vec();
     discs.extend(extra.map(MovingDisc::still));
     let header = Header {
         seq,
@@ -56,15 +77,20 @@ fn state(seq: u64, at: Point2) -> RobotState {
 /// A replanner that has planned on snapshot 0, with the robot 1.5 m along the path and a
 /// snapshot that drops a disc of radius 0.5 on the path 3 m further on.
 fn cut() -> Replanner {
-    cut_with(|block| Disc::new(block.x, block.y, 0.5))
+    cut_with(&paper(), |block| Disc::new(block.x, block.y, 0.5))
 }
 
 /// The same, but the new disc (radius 1) covers the goal: the early path is a standoff.
 fn covered() -> Replanner {
-    cut_with(|_| Disc::new(GOAL.x, GOAL.y, 1.0))
+    cut_with(&paper(), |_| Disc::new(GOAL.x, GOAL.y, 1.0))
 }
 
-fn cut_with(new_disc: impl Fn(Point2) -> Disc) -> Replanner {
+/// [`covered`] among the 24 obstacles of the soak's `--obstacles 24` field.
+fn covered24(field: &[MovingDisc]) -> Replanner {
+    cut_with(field, |_| Disc::new(GOAL.x, GOAL.y, 1.0))
+}
+
+fn cut_with(field: &[MovingDisc], new_disc: impl Fn(Point2) -> Disc) -> Replanner {
     let cfg = PlannerConfig {
         path: PathParams {
             clearance: 0.3,
@@ -74,7 +100,7 @@ fn cut_with(new_disc: impl Fn(Point2) -> Disc) -> Replanner {
     };
     let planner = Planner::new(cfg, 7).expect("planner");
     let mut sut = Replanner::new(planner, Budget::Evaluations(3_000), START, GOAL);
-    sut.accept_snapshot(&snapshot(0, None), NOW)
+    sut.accept_snapshot(&snapshot(0, field, None), NOW)
         .expect("snapshot");
     let attempt = sut.plan().expect("a first plan");
     let header = Header {
@@ -102,7 +128,7 @@ fn cut_with(new_disc: impl Fn(Point2) -> Disc) -> Replanner {
     let block = along(4.5);
     let now = NOW + 200_000_000;
     sut.accept_state(&state(1, robot), now).expect("state");
-    sut.accept_snapshot(&snapshot(1, Some(new_disc(block))), now)
+    sut.accept_snapshot(&snapshot(1, field, Some(new_disc(block))), now)
         .expect("snapshot");
     sut
 }
@@ -124,6 +150,18 @@ fn early(c: &mut Criterion) {
     g.bench_function("plan_early_standoff", |b| {
         b.iter_batched(
             covered,
+            |mut sut| {
+                let early = sut.plan_early().expect("the path is cut");
+                assert!(early.result.is_ok());
+                sut
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    let field = obst24();
+    g.bench_function("plan_early_standoff_24", |b| {
+        b.iter_batched(
+            || covered24(&field),
             |mut sut| {
                 let early = sut.plan_early().expect("the path is cut");
                 assert!(early.result.is_ok());
