@@ -73,6 +73,10 @@ fn short_soak_holds_its_thresholds() {
     let c = &r["counts"];
     assert!(c["planned"].as_u64().unwrap() >= 50, "too few plans: {c}");
     assert!(c["planned_pct"].as_f64().unwrap() >= 90.0, "{c}");
+    // A snapshot's own plan ends within the budget, long before the next snapshot; a new
+    // goal due within a budget of the next snapshot waits for it (planner-daemon's cadence),
+    // so no path is planned on a snapshot older than the newest.
+    assert_eq!(c["stale_paths"], 0, "{c}");
     let p99 = r["latency_ms"]["p99"].as_f64().unwrap();
     assert!(p99 <= BUDGET_MS + LATENCY_SLACK_MS, "latency p99 {p99} ms");
     assert_eq!(r["shm"]["growth_files"], 0, "{}", r["shm"]);

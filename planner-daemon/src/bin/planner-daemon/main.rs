@@ -7,6 +7,7 @@
 //! scenario file), each with one line. `RUST_LOG` filters the logs (default `info`).
 
 mod args;
+mod cadence;
 mod node;
 
 fn main() -> std::process::ExitCode {

@@ -8,11 +8,13 @@
 //! waited on) and `Topic<PlannedPath>` on `replan/ns/path`. A 10 s interval logs a summary.
 //!
 //! Each wake collects what happened, then acts once: a new valid snapshot or a new goal
-//! replans (unless the robot reports the current goal reached: idle until a new goal); the
+//! replans (unless the robot reports the current goal reached: idle until a new goal; a new
+//! goal with the next snapshot due within the budget is planned on that snapshot,
+//! [`crate::cadence`]); the
 //! first missed deadline of an outage cleans up dead nodes and re-publishes the last path as
 //! stale ([`ipc_types::PATH_STALE`]) so the robot stops; SIGINT/SIGTERM end the loop.
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use iceoryx2::prelude::*;
@@ -26,6 +28,7 @@ use planner_daemon::flags::ROBOT_CLEARANCE;
 use tracing::{debug, info, trace, warn};
 
 use crate::args::Args;
+use crate::cadence::Cadence;
 
 /// The iceoryx2 node name.
 pub const NODE_NAME: &str = "planner";
@@ -70,6 +73,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         paths,
         replanner,
         stale_after,
+        budget: Duration::from_secs_f64(args.budget_ms / 1e3),
+        cadence: Cadence::default(),
+        goal_pending: false,
         log: LogState::default(),
     };
     info!(
@@ -142,23 +148,32 @@ struct Daemon<'a> {
     paths: Topic<PlannedPath>,
     replanner: Replanner,
     stale_after: Duration,
+    /// The planning budget (a goal due within it of the next snapshot waits for it).
+    budget: Duration,
+    cadence: Cadence,
+    /// A new goal not planned for yet (deferred to the next snapshot).
+    goal_pending: bool,
     log: LogState,
 }
 
 impl Daemon<'_> {
     /// Handles one wake: goal, then snapshot, then a missed deadline, then at most one plan.
     fn act(&mut self, wake: Wake) {
-        let mut replan = false;
-        if wake.goal {
-            replan |= self.take_goal();
+        if wake.goal && self.take_goal() {
+            self.goal_pending = true;
         }
-        if wake.obstacles {
-            replan |= self.take_snapshot();
-        }
+        let snapshot = wake.obstacles && self.take_snapshot();
         if wake.missed && !wake.obstacles {
             self.deadline_missed();
         }
-        if replan {
+        // A new goal alone, with the next snapshot due within the budget, is planned on it
+        // (or at the first wake after it was due, should it not come or be rejected).
+        let deferred =
+            self.goal_pending && !snapshot && self.cadence.defer_goal(Instant::now(), self.budget);
+        if deferred {
+            debug!("new goal: planned on the next snapshot, due within the budget");
+        } else if snapshot || self.goal_pending {
+            self.goal_pending = false;
             self.replan();
         }
         if wake.summary {
@@ -203,6 +218,7 @@ impl Daemon<'_> {
         );
         match self.replanner.accept_snapshot(&snapshot, now_ns()) {
             Ok(outage_ended) => {
+                self.cadence.snapshot(Instant::now());
                 if outage_ended {
                     info!(seq = snapshot.header.seq, "obstacle snapshots are back");
                 }
