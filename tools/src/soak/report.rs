@@ -573,13 +573,18 @@ pub fn table(r: &Report) -> String {
     for t in &c.trips.timed_out_trips {
         let _ = writeln!(
             s,
-            "timed out: the trip to ({:.2}, {:.2}) from t = {:.0} s: goal blocked (within the robot's radius of an obstacle) {:.0} % and covered (within the planner's clearance) {:.0} % of the trip, longest free stretch {:.1} s, robot {:.2} m from it at the end",
+            "timed out: the trip to ({:.2}, {:.2}) from t = {:.0} s: goal blocked (within the robot's radius of an obstacle) {:.0} % and covered (within the planner's clearance) {:.0} % of the trip, longest free stretch {:.1} s{}, robot {:.2} m from it at the end",
             t.goal[0],
             t.goal[1],
             t.started_s,
             t.goal_blocked_pct,
             t.goal_covered_pct,
             t.longest_free_s,
+            if t.longest_free_s > 0.0 {
+                format!(" (from {:.1} s into the trip)", t.longest_free_from_s)
+            } else {
+                String::new()
+            },
             t.end_distance_m
         );
     }

@@ -62,6 +62,8 @@ struct GoalWatch {
     /// Start of the current free stretch.
     free_since_ns: Option<u64>,
     longest_free_ns: u64,
+    /// When the longest free stretch began (the first of equally long ones).
+    longest_free_from_ns: u64,
 }
 
 impl GoalWatch {
@@ -81,7 +83,11 @@ impl GoalWatch {
     /// Ends the current free stretch (if any) at `now_ns`.
     fn close_free(&mut self, now_ns: u64) {
         if let Some(since) = self.free_since_ns.take() {
-            self.longest_free_ns = self.longest_free_ns.max(now_ns.saturating_sub(since));
+            let stretch = now_ns.saturating_sub(since);
+            if stretch > self.longest_free_ns {
+                self.longest_free_ns = stretch;
+                self.longest_free_from_ns = since;
+            }
         }
     }
 }
@@ -102,6 +108,8 @@ pub struct TimedOutTrip {
     /// Longest stretch of the trip in which the goal was outside the clearance of every
     /// obstacle (s).
     pub longest_free_s: f64,
+    /// When that stretch began, counted from the trip's start (s; 0 when there was none).
+    pub longest_free_from_s: f64,
     /// Where the robot was at the timeout, from its goal (m).
     pub end_distance_m: f64,
 }
@@ -245,6 +253,11 @@ impl Trips {
             goal_blocked_pct: pct(w.blocked_ns),
             goal_covered_pct: pct(w.covered_ns),
             longest_free_s: w.longest_free_ns as f64 * 1e-9,
+            longest_free_from_s: if w.longest_free_ns > 0 {
+                w.longest_free_from_ns.saturating_sub(self.started_ns) as f64 * 1e-9
+            } else {
+                0.0
+            },
             end_distance_m: here.dist(goal),
         })
     }
@@ -380,6 +393,10 @@ mod tests {
         assert!((trip.goal_blocked_pct - 40.0).abs() < 1e-9, "{trip:?}");
         assert!((trip.goal_covered_pct - 60.0).abs() < 1e-9, "{trip:?}");
         assert!((trip.longest_free_s - 30.0).abs() < 1e-9, "{trip:?}");
+        assert!(
+            (trip.longest_free_from_s - 70.0).abs() < 1e-9,
+            "the last 30 s: {trip:?}"
+        );
         assert!((trip.end_distance_m - 3.0).abs() < 1e-9);
         // The next trip (to A, once taken up) starts its own watch: while its goal is not
         // yet acknowledged nothing is counted.
@@ -393,5 +410,6 @@ mod tests {
         assert!((trip.started_s - 101.0).abs() < 1e-9);
         assert!((trip.goal_blocked_pct - 100.0).abs() < 1e-9, "{trip:?}");
         assert_eq!(trip.longest_free_s, 0.0);
+        assert_eq!(trip.longest_free_from_s, 0.0);
     }
 }
