@@ -3,9 +3,9 @@
 //! A new goal replans at once, on the last snapshot, for the full budget. When the next
 //! snapshot is due within that budget, the snapshot arrives while that plan runs: its own
 //! path goes out up to a budget late, and the goal's path is planned on a snapshot that is
-//! already old. (Measured: the 10-minute soaks of `docs/soak-results/lean-closing-*` had 7
-//! such paths each and a snapshot → path maximum of 61 and 66 ms at a 50 ms budget, every
-//! one at a new goal.) So a goal that comes within one budget of the next snapshot is planned
+//! already old. (Measured before this change, in the first 10-minute soaks of the lean
+//! profile, not committed: 7 such paths in each run, and in the 4-obstacle run every
+//! snapshot → path outlier of about 61 ms came at a new goal.) So a goal that comes within one budget of the next snapshot is planned
 //! on that snapshot: its first path comes at most one budget later, and on fresh obstacles.
 
 use std::time::{Duration, Instant};
