@@ -73,7 +73,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         paths,
         replanner,
         stale_after,
-        budget: Duration::from_secs_f64(args.budget_ms / 1e3),
+        budget: args.budget_time(),
         cadence: Cadence::default(),
         goal_pending: false,
         log: LogState::default(),
