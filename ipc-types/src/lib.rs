@@ -2,6 +2,7 @@
 //!
 //! - [`world`]: plain world types shared by every crate (`Point2`, `Disc`, `Pose2`);
 //! - [`scenario`]: scenario files (SPEC §1);
+//! - [`profile`]: the dynamic safety profiles that the planner and the robot share by name;
 //! - the `#[repr(C)]` iceoryx2 messages, one module per family — [`obstacles`],
 //!   [`robot_state`], [`goal`], [`path`] — each starting with the [`header::Header`]
 //!   `{ seq, stamp_ns }` stamped by [`now_ns`] (`CLOCK_MONOTONIC`), each with a
@@ -23,6 +24,7 @@ pub mod layout;
 pub mod message;
 pub mod obstacles;
 pub mod path;
+pub mod profile;
 pub mod ranges;
 pub mod robot_state;
 pub mod scenario;
@@ -43,6 +45,7 @@ pub use path::{
     PATH_REASON_THREATENED, PATH_STALE, PATH_STANDOFF, PATH_UNSAFE, PlannedPath,
     algorithm_code_named, algorithm_name, path_is_followable, path_reason_name, path_status_name,
 };
+pub use profile::Profile;
 pub use robot_state::{
     NO_SEQ, PoseWire, ROBOT_COLLIDING, ROBOT_EVADING, ROBOT_REACHED, ROBOT_SAFETY_SLOW,
     ROBOT_SAFETY_STOP, ROBOT_STOPPED_NO_PATH, ROBOT_STOPPED_STALE, ROBOT_STOPPED_UNSAFE,

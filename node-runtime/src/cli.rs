@@ -6,8 +6,8 @@ use std::process::ExitCode;
 
 use std::path::PathBuf;
 
-use ipc_types::Point2;
 use ipc_types::scenario::Scenario;
+use ipc_types::{Point2, Profile};
 
 use crate::exit::BadInput;
 
@@ -88,6 +88,36 @@ impl WorldArgs {
         }
         Ok(scenario)
     }
+}
+
+/// `--profile cautious|lean` and its short form `--lean`: the dynamic safety profile
+/// ([`ipc_types::profile`]) of every binary that plans or follows in a moving world.
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+pub struct ProfileArgs {
+    /// Dynamic safety profile: cautious (the default) or lean (the planner passes closer and
+    /// the robot's safety layer looks at where obstacles are now: shorter trips, more
+    /// contacts; docs/dynamic-tuning/README.md).
+    #[arg(long, default_value = "cautious", value_parser = parse_profile)]
+    pub profile: Profile,
+    /// Short for `--profile lean`.
+    #[arg(long, conflicts_with = "profile")]
+    pub lean: bool,
+}
+
+impl ProfileArgs {
+    /// The profile the flags name.
+    pub fn profile(&self) -> Profile {
+        if self.lean {
+            Profile::Lean
+        } else {
+            self.profile
+        }
+    }
+}
+
+/// A clap value parser of a [`Profile`] name.
+pub fn parse_profile(s: &str) -> Result<Profile, String> {
+    s.parse()
 }
 
 /// The flags every daemon takes: the world, the namespace and the iceoryx2 domain.
@@ -223,6 +253,34 @@ mod tests {
         assert!(parse_namespace("a/b").is_err());
         assert!(parse_prefix("rp_1_").is_ok());
         assert!(parse_prefix("a/b").is_err());
+    }
+
+    #[test]
+    fn the_profile_flags_name_one_profile() {
+        #[derive(Debug, clap::Parser)]
+        struct Args {
+            #[command(flatten)]
+            profile: ProfileArgs,
+        }
+        let parse = |argv: &[&str]| {
+            <Args as clap::Parser>::try_parse_from(std::iter::once("x").chain(argv.iter().copied()))
+                .map(|a| a.profile.profile())
+        };
+        assert_eq!(parse(&[]).unwrap(), Profile::Cautious);
+        assert_eq!(parse(&["--lean"]).unwrap(), Profile::Lean);
+        assert_eq!(parse(&["--profile", "lean"]).unwrap(), Profile::Lean);
+        assert_eq!(
+            parse(&["--profile", "cautious"]).unwrap(),
+            Profile::Cautious
+        );
+        for bad in [
+            &["--profile", "fast"][..],
+            &["--lean", "--profile", "cautious"],
+        ] {
+            let e = parse(bad).unwrap_err();
+            assert_eq!(e.exit_code(), 2, "{bad:?}");
+            assert!(flag_error_line(&e).contains("--profile"), "{bad:?}: {e}");
+        }
     }
 
     #[derive(Debug)]

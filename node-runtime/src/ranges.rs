@@ -389,7 +389,7 @@ pub const UNRANGED: &[(&str, &str)] = &[
     ("--algorithm", "one of hybrid, hho, avoa, woa, gwo, sca"),
     ("--variant", "paper or refined"),
     ("--prediction", "bound or velocity"),
-    ("--caution", "ahead or now"),
+    ("--profile", "cautious or lean"),
     ("--lean", "a switch"),
     ("--json", "a switch"),
     ("--help", "a switch"),

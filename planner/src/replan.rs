@@ -40,7 +40,7 @@ use std::time::Duration;
 
 use ipc_types::{
     Goal, Header, Message, MessageError, MovingDisc, ObstacleSnapshot, PlannedPath, Point2, Pose2,
-    RobotState, SeqEvent, SeqTracker, path_is_followable,
+    Profile, RobotState, SeqEvent, SeqTracker, path_is_followable,
 };
 
 pub use attempt::{Attempt, Intent};
@@ -121,22 +121,28 @@ impl Default for ReplanConfig {
     }
 }
 
-/// The lean profile's weight of the time-aware cost ([`ReplanConfig::lean`]).
+/// The lean profile's weight of the time-aware cost ([`ReplanConfig::with_profile`]).
 pub const LEAN_TIMED_WEIGHT: f64 = 0.3;
-/// The lean profile's share of a gap that motion margins leave open ([`ReplanConfig::lean`]).
+/// The lean profile's share of a gap that motion margins leave open
+/// ([`ReplanConfig::with_profile`]).
 pub const LEAN_GAP_LEFT: f64 = 0.5;
 
 impl ReplanConfig {
-    /// The planner's side of the lean profile (`docs/dynamic-tuning/README.md`): the
-    /// time-aware cost weighs [`LEAN_TIMED_WEIGHT`] and motion margins leave
-    /// [`LEAN_GAP_LEFT`] of an open gap open; the rest of `self` is kept. With the robot's
-    /// `Caution::Now` safety layer and the refined planner's detour check it drives shorter
-    /// trips than the default and has more contacts, so it is an option, not the default.
-    pub fn lean(self) -> Self {
-        Self {
-            timed_weight: LEAN_TIMED_WEIGHT,
-            gap_left: LEAN_GAP_LEFT,
-            ..self
+    /// The replanner's half of `profile` ([`ipc_types::profile`],
+    /// `docs/dynamic-tuning/README.md`): the cautious profile keeps `self`; the lean one has
+    /// the time-aware cost weigh [`LEAN_TIMED_WEIGHT`] and motion margins leave
+    /// [`LEAN_GAP_LEFT`] of an open gap open, the rest of `self` kept. With the robot's half
+    /// (`robot_sim::Caution::Now`) and the refined planner's detour check
+    /// ([`crate::plan::RefinedOptions::with_profile`]) the lean profile drives shorter trips
+    /// than the default and has more contacts, so it is an option.
+    pub fn with_profile(self, profile: Profile) -> Self {
+        match profile {
+            Profile::Cautious => self,
+            Profile::Lean => Self {
+                timed_weight: LEAN_TIMED_WEIGHT,
+                gap_left: LEAN_GAP_LEFT,
+                ..self
+            },
         }
     }
 }

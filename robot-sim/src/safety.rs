@@ -40,9 +40,10 @@
 //! position") and leaves what the obstacle may do next to the planner. With the planner's
 //! lean settings it cuts the mean trip to 9.69 m on the tuning seeds, but contacts rise
 //! from 0 to 3 in 200 there and to 4 in 50 on two scenarios it was not tuned on
-//! (docs/dynamic-tuning/README.md), so it is not the default.
+//! (docs/dynamic-tuning/README.md), so it is not the default: it is the robot's half of the
+//! lean profile (`Caution::from(Profile::Lean)`, `robot-sim --profile lean`).
 
-use ipc_types::{MovingDisc, Pose2};
+use ipc_types::{MovingDisc, Pose2, Profile};
 
 use crate::kinematics::{DiffDrive, Twist};
 
@@ -105,6 +106,17 @@ pub enum Caution {
     /// Its region now only: where its speed bound reaches since the snapshot, held over
     /// the look-ahead (the lean profile; see the module doc).
     Now,
+}
+
+impl From<Profile> for Caution {
+    /// The robot's half of a dynamic safety profile ([`ipc_types::profile`]): `Ahead` for
+    /// the cautious profile, `Now` for the lean one.
+    fn from(profile: Profile) -> Self {
+        match profile {
+            Profile::Cautious => Caution::Ahead,
+            Profile::Lean => Caution::Now,
+        }
+    }
 }
 
 /// What the safety layer did to a command.

@@ -332,7 +332,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
         obstacles: cfg.obstacles,
         max_step: cfg.max_step,
         seed: cfg.system.seed,
-        lean: cfg.system.lean,
+        lean: cfg.system.profile == ipc_types::Profile::Lean,
         closing_s: cfg.system.closing_s,
         pin_planner: cfg.system.pin_cpu[1],
         pin_others: cfg.system.pin_cpu[2],

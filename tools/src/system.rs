@@ -8,6 +8,7 @@ use std::process::{Command, ExitStatus};
 use std::time::{Duration, Instant};
 
 use anyhow::{Result, bail};
+use ipc_types::Profile;
 
 use crate::proc::{Proc, bin, describe, pin_child};
 
@@ -24,9 +25,9 @@ pub struct SystemConfig {
     pub seed: u64,
     /// Planner time budget (ms).
     pub budget_ms: f64,
-    /// The lean profile: `planner-daemon --lean` and `robot-sim --caution now`
-    /// (docs/dynamic-tuning/README.md).
-    pub lean: bool,
+    /// The dynamic safety profile, passed to the planner and the simulator alike
+    /// (`--profile`; not passed when it is the default, cautious).
+    pub profile: Profile,
     /// `planner-daemon --closing-s` (s; 0: not passed, the daemon's default, off).
     pub closing_s: f64,
     /// Extra arguments per daemon: feed, planner, sim.
@@ -84,7 +85,7 @@ impl SystemConfig {
             prefix: None,
             seed: 0,
             budget_ms: 50.0,
-            lean: false,
+            profile: Profile::Cautious,
             closing_s: 0.0,
             extra: Default::default(),
             echo: false,
@@ -130,6 +131,13 @@ impl SystemConfig {
         cmd
     }
 
+    /// `--profile NAME` unless the profile is the default.
+    fn profile_args(&self, cmd: &mut Command) {
+        if self.profile != Profile::default() {
+            cmd.args(["--profile", self.profile.name()]);
+        }
+    }
+
     /// The command line of process `index` (0 feed, 1 planner, 2 sim; split: 3 the
     /// planner-side bridge, 4 the robot-side bridge).
     pub fn command(&self, index: usize) -> Command {
@@ -153,18 +161,12 @@ impl SystemConfig {
             1 => {
                 cmd.args(["--seed", &self.seed.to_string()]);
                 cmd.args(["--budget-ms", &self.budget_ms.to_string()]);
-                if self.lean {
-                    cmd.arg("--lean");
-                }
+                self.profile_args(&mut cmd);
                 if self.closing_s > 0.0 {
                     cmd.args(["--closing-s", &self.closing_s.to_string()]);
                 }
             }
-            _ => {
-                if self.lean {
-                    cmd.args(["--caution", "now"]);
-                }
-            }
+            _ => self.profile_args(&mut cmd),
         }
         cmd.args(&self.extra[index]);
         if self.detach {
@@ -334,17 +336,22 @@ mod tests {
         for i in 0..3 {
             let a = args(i);
             assert!(
-                !a.iter()
-                    .any(|a| a == "--lean" || a == "--closing-s" || a == "--caution"),
+                !a.iter().any(|a| a == "--profile" || a == "--closing-s"),
                 "the default profile passes none of its flags: {a:?}"
             );
         }
-        cfg.lean = true;
+        cfg.profile = Profile::Lean;
         cfg.closing_s = 0.3;
         let args = |i: usize| args_of(&cfg, i);
-        assert!(args(1).iter().any(|a| a == "--lean"));
+        for both in [1, 2] {
+            assert!(
+                args(both).windows(2).any(|w| w == ["--profile", "lean"]),
+                "both halves of the profile: {:?}",
+                args(both)
+            );
+        }
         assert!(args(1).windows(2).any(|w| w == ["--closing-s", "0.3"]));
-        assert!(args(2).windows(2).any(|w| w == ["--caution", "now"]));
-        assert!(!args(0).iter().any(|a| a == "--lean" || a == "--caution"));
+        assert!(!args(0).iter().any(|a| a == "--profile"));
+        assert!(!args(2).iter().any(|a| a == "--closing-s"));
     }
 }

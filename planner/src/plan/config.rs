@@ -4,6 +4,8 @@
 use std::fmt;
 use std::str::FromStr;
 
+use ipc_types::Profile;
+
 use crate::optim::Algorithm;
 use crate::path::PathParams;
 
@@ -89,7 +91,7 @@ pub struct RefinedOptions {
     /// points chosen for the call cannot thread (paper-dynamic tuning seeds: the robot drove
     /// 2 m the long way round while the gap stayed open). Off by default: with the default
     /// dynamic safety logic it changed nothing that matters (docs/dynamic-tuning/README.md);
-    /// the lean profile turns it on.
+    /// the lean profile turns it on ([`RefinedOptions::with_profile`]).
     pub detour_check: bool,
 }
 
@@ -107,6 +109,17 @@ impl Default for RefinedOptions {
             safety_margin: 0.005,
             collision_free_fallback: true,
             detour_check: false,
+        }
+    }
+}
+
+impl RefinedOptions {
+    /// The refined planner's half of `profile` ([`ipc_types::profile`]): the lean profile
+    /// turns the detour check on; the cautious one keeps `self`.
+    pub fn with_profile(self, profile: Profile) -> Self {
+        Self {
+            detour_check: self.detour_check || profile == Profile::Lean,
+            ..self
         }
     }
 }

@@ -527,3 +527,29 @@ fn a_moving_robot_on_a_collision_course_evades_only_with_the_closing_horizon() {
     // Without the horizon a moving robot is left to the planner's path.
     assert!(!matches!(intent(0.0, -0.5), Intent::Evade { .. }));
 }
+
+#[test]
+fn a_profile_changes_only_its_own_settings() {
+    let base = ReplanConfig {
+        closing_s: 0.3,
+        ..ReplanConfig::default()
+    };
+    assert_eq!(base.with_profile(Profile::Cautious), base);
+    let lean = base.with_profile(Profile::Lean);
+    assert_eq!(
+        (lean.timed_weight, lean.gap_left),
+        (LEAN_TIMED_WEIGHT, LEAN_GAP_LEFT)
+    );
+    assert_eq!(
+        ReplanConfig {
+            timed_weight: base.timed_weight,
+            gap_left: base.gap_left,
+            ..lean
+        },
+        base,
+        "nothing else changes"
+    );
+    let refined = crate::plan::RefinedOptions::default();
+    assert!(!refined.clone().with_profile(Profile::Cautious).detour_check);
+    assert!(refined.with_profile(Profile::Lean).detour_check);
+}

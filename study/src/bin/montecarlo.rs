@@ -23,6 +23,7 @@ use clap::Parser;
 use cli::{BudgetArgs, time_budget};
 use indicatif::{ProgressBar, ProgressStyle};
 use ipc_types::scenario::Scenario;
+use node_runtime::cli::ProfileArgs;
 use node_runtime::ranges::{int, path, real, tools as range};
 use planner::optim::Budget;
 use planner::replan::ReplanConfig;
@@ -91,12 +92,10 @@ struct Args {
     /// Dynamic: start every replan from a fresh uniform population (no warm start).
     #[arg(long)]
     cold_replans: bool,
-    /// Dynamic: the lean profile — the robot's safety layer keeps out of a moving
-    /// obstacle's region now only, the time-aware cost weighs 0.3, motion margins leave
-    /// half of a gap open, the refined planner checks for detours (shorter trips, more
-    /// contacts: docs/dynamic-tuning/README.md).
-    #[arg(long)]
-    lean: bool,
+    /// Dynamic: the safety profile of the planner and the robot (`--profile cautious|lean`,
+    /// `--lean`; lean: shorter trips, more contacts, docs/dynamic-tuning/README.md).
+    #[command(flatten)]
+    profile: ProfileArgs,
     /// Dynamic: time from a snapshot to the publication of its path (ms), the daemon's
     /// budget [default: 50].
     #[arg(long, value_parser = real(&range::LATENCY_MS), allow_hyphen_values = true)]
@@ -241,15 +240,9 @@ fn dynamic_defaults(a: &Args) -> DynamicParams {
     let d = DynamicParams::default();
     let latency_s = a.latency_ms.map_or(d.latency_s, |ms| ms / 1e3);
     let r = d.replan;
-    let (safety_caution, r) = if a.lean {
-        (robot_sim::Caution::Now, r.lean())
-    } else {
-        (d.safety_caution, r)
-    };
     DynamicParams {
         latency_s,
-        safety_caution,
-        detour_check: a.lean || d.detour_check,
+        profile: a.profile.profile(),
         replan: ReplanConfig {
             latency_s,
             closing_s: a.closing_s.unwrap_or(r.closing_s),

@@ -4,10 +4,12 @@
 use std::fmt;
 use std::str::FromStr;
 
+use ipc_types::Profile;
 use ipc_types::scenario::Scenario;
 use planner::optim::{Algorithm, Budget};
-use planner::plan::Variant;
+use planner::plan::{RefinedOptions, Variant};
 use planner::replan::ReplanConfig;
+use robot_sim::Caution;
 
 /// Evaluations per static plan: about 100 ms of one free core of the 2-core development
 /// machine (the paper-variant hybrid does about 1000 evaluations per CPU millisecond there;
@@ -164,14 +166,30 @@ pub struct DynamicParams {
     /// The robot stops when its path is older than this many obstacle periods (robot-sim's
     /// `--stale-periods`).
     pub stale_periods: f64,
-    /// How the planner daemon reacts to moving obstacles (its defaults).
+    /// How the planner daemon reacts to moving obstacles (its defaults), before the
+    /// profile's half ([`DynamicParams::replan_config`]).
     pub replan: ReplanConfig,
-    /// How far ahead the robot's safety layer grows a moving obstacle's region (robot-sim's
-    /// default, [`robot_sim::Caution::Ahead`]).
-    pub safety_caution: robot_sim::Caution,
-    /// The refined planner's detour check ([`planner::plan::RefinedOptions::detour_check`];
-    /// its default, off).
-    pub detour_check: bool,
+    /// The dynamic safety profile ([`ipc_types::profile`]): its planner's half applies to
+    /// [`DynamicParams::replan`] and the refined planner, its robot's half to the safety
+    /// layer, as in the daemons.
+    pub profile: Profile,
+}
+
+impl DynamicParams {
+    /// The replanner's configuration: [`DynamicParams::replan`] with the profile's half.
+    pub fn replan_config(&self) -> ReplanConfig {
+        self.replan.with_profile(self.profile)
+    }
+
+    /// How far ahead the robot's safety layer grows a moving obstacle's region.
+    pub fn caution(&self) -> Caution {
+        Caution::from(self.profile)
+    }
+
+    /// The refined planner's options of the profile (its detour check).
+    pub fn refined(&self, base: RefinedOptions) -> RefinedOptions {
+        base.with_profile(self.profile)
+    }
 }
 
 impl Default for DynamicParams {
@@ -189,8 +207,7 @@ impl Default for DynamicParams {
             latency_s: 0.05,
             stale_periods: 3.0,
             replan: ReplanConfig::default(),
-            safety_caution: robot_sim::Caution::default(),
-            detour_check: planner::plan::RefinedOptions::default().detour_check,
+            profile: Profile::default(),
         }
     }
 }

@@ -16,12 +16,13 @@
 use ipc_types::{PATH_EVADE, PATH_OK, PATH_STANDOFF, Point2, Pose2};
 use obstacle_feed::{Dynamics, ObstacleField};
 use planner::PlanError;
+use planner::plan::{Planner, PlannerConfig};
 use planner::replan::Replanner;
 use robot_sim::{Motion, SafetyParams, Sim, SimParams};
 
 use super::config::{DynamicParams, Mode};
 use super::record::{FigureData, TrialOutput, TrialRecord};
-use super::static_trial::{TrialSetup, planner};
+use super::static_trial::{TrialSetup, planner_config};
 use crate::closed_loop::{ClosedLoop, LoopTiming};
 use crate::trial::TrialDraw;
 
@@ -72,26 +73,20 @@ pub fn run_dynamic(
         robot_radius: params.robot_radius,
         max_path_age_ns: (params.stale_periods * period_s * 1e9) as u64,
         safety: defaults.safety.map(|s| SafetyParams {
-            caution: params.safety_caution,
+            caution: params.caution(),
             ..s
         }),
         ..defaults
     };
     let pose = Pose2::new(start.x, start.y, scn.start_heading);
     let sim = Sim::new(sim_params, pose, goal).map_err(|e| setup_err(&e))?;
-    let replanner = Replanner::new(
-        planner(
-            setup,
-            params.clearance,
-            params.warm_start,
-            k as u64,
-            params.detour_check,
-        )?,
-        setup.budget,
-        start,
-        goal,
-    )
-    .with_config(params.replan);
+    let cfg = planner_config(setup, params.clearance, params.warm_start);
+    let cfg = PlannerConfig {
+        refined: params.refined(cfg.refined.clone()),
+        ..cfg
+    };
+    let replanner = Replanner::new(Planner::new(cfg, k as u64)?, setup.budget, start, goal)
+        .with_config(params.replan_config());
     let timing = LoopTiming {
         dt: params.dt,
         period_ticks,

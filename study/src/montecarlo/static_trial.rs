@@ -5,7 +5,7 @@ use ipc_types::scenario::Scenario;
 use ipc_types::{Disc, Point2};
 use planner::optim::Budget;
 use planner::path::{PathParams, segment_distance};
-use planner::plan::{PlanError, Planner, PlannerConfig, RefinedOptions, World};
+use planner::plan::{PlanError, Planner, PlannerConfig, World};
 
 use super::config::{Contender, Mode};
 use super::record::{FigureData, TrialOutput, TrialRecord};
@@ -25,15 +25,14 @@ pub struct TrialSetup<'a> {
     pub keep_figure: bool,
 }
 
-/// A planner for `contender` with `clearance`, seeded with `seed`.
-pub(super) fn planner(
+/// The planner configuration of `contender` with `clearance` (the dynamic mode adds its
+/// profile's half, [`planner::plan::RefinedOptions::with_profile`]).
+pub(super) fn planner_config(
     setup: &TrialSetup<'_>,
     clearance: f64,
     warm_start: bool,
-    seed: u64,
-    detour_check: bool,
-) -> Result<Planner, PlanError> {
-    let mut cfg = PlannerConfig {
+) -> PlannerConfig {
+    PlannerConfig {
         algorithm: setup.contender.algorithm(),
         variant: setup.contender.variant(),
         agents: setup.agents,
@@ -44,9 +43,7 @@ pub(super) fn planner(
         bounds: [setup.scenario.lb, setup.scenario.ub],
         warm_start,
         ..PlannerConfig::default()
-    };
-    cfg.refined.detour_check = detour_check;
-    Planner::new(cfg, seed)
+    }
 }
 
 /// How many of `discs` (inflated by `clearance`) the polyline `points` enters.
@@ -68,13 +65,7 @@ pub fn run_static(
 ) -> Result<TrialOutput, PlanError> {
     let scn = setup.scenario;
     let (start, goal) = scn.trial_endpoints(k as u64, clearance);
-    let mut planner = planner(
-        setup,
-        clearance,
-        false,
-        k as u64,
-        RefinedOptions::default().detour_check,
-    )?;
+    let mut planner = Planner::new(planner_config(setup, clearance, false), k as u64)?;
     let world = World {
         start,
         goal,

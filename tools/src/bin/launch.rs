@@ -3,10 +3,12 @@
 //!
 //! ```text
 //! cargo run --release --bin launch -- [--scenario FILE] [--budget-ms MS] [--seed K] [--timeout-s S] [--json]
-//!     [--record FILE.mcap] [--svg FILE.svg] [--split [--port PORT]] [--lean] [--closing-s S]
+//!     [--record FILE.mcap] [--svg FILE.svg] [--split [--port PORT]]
+//!     [--profile cautious|lean | --lean] [--closing-s S]
 //! ```
-//! `--lean` runs the lean profile (`planner-daemon --lean`, `robot-sim --caution now`) and
-//! `--closing-s` the planner's collision-course horizon (docs/dynamic-tuning/README.md).
+//! `--profile lean` (or `--lean`) runs the lean profile: `--profile lean` to the planner and
+//! the simulator alike (`ipc_types::profile`); `--closing-s` the planner's collision-course
+//! horizon (docs/dynamic-tuning/README.md).
 //! `--split` runs the system as two iceoryx2 domains on this machine, as it would run on two
 //! hosts: the feed and the planner in `<P>planner_`, the simulator in `<P>robot_` (`P` the
 //! `--iox-prefix`, default `replan_`), a `bridge` in each, linked by Zenoh over
@@ -22,7 +24,7 @@ use std::time::Duration;
 
 use clap::Parser;
 use ipc_types::scenario::Scenario;
-use node_runtime::cli::{parse_namespace, parse_prefix};
+use node_runtime::cli::{ProfileArgs, parse_namespace, parse_prefix};
 use node_runtime::ranges::{int, path, real, tools as range};
 use tools::launch::{default_scenario, print_human, run};
 use tools::proc::{refresh_daemons, refresh_daemons_and_bridge, unique_name};
@@ -69,10 +71,9 @@ struct Args {
     /// The loopback TCP port of the Zenoh link of --split.
     #[arg(long, default_value_t = 7447, requires = "split", value_parser = int::<u16>(&range::PORT))]
     port: u16,
-    /// The lean profile: `planner-daemon --lean` and `robot-sim --caution now` (shorter
-    /// trips, more contacts: docs/dynamic-tuning/README.md).
-    #[arg(long)]
-    lean: bool,
+    /// The dynamic safety profile, passed to the planner and the simulator alike.
+    #[command(flatten)]
+    profile: ProfileArgs,
     /// A moving robot on a collision course with an obstacle within this time evades
     /// (`planner-daemon --closing-s`; s, 0 = off).
     #[arg(long, default_value_t = 0.0, value_parser = real(&range::CLOSING_S), allow_hyphen_values = true)]
@@ -120,7 +121,7 @@ fn main() -> ExitCode {
         });
     }
     cfg.seed = args.seed;
-    cfg.lean = args.lean;
+    cfg.profile = args.profile.profile();
     cfg.closing_s = args.closing_s;
     cfg.budget_ms = args.budget_ms;
     cfg.echo = args.verbose;

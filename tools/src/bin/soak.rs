@@ -5,10 +5,10 @@
 //! cargo run --release --bin soak -- --scenario FILE --duration-s S [--budget-ms MS]
 //!     [--period-ms P] [--obstacles K] [--max-step M] [--out DIR] [--max-p99-ms X]
 //!     [--max-overruns N] [--pin-planner CPU] [--record FILE.mcap] [--split [--port PORT]]
-//!     [--lean] [--closing-s S]
+//!     [--profile cautious|lean | --lean] [--closing-s S]
 //! ```
-//! `--lean` and `--closing-s` soak the lean profile and the collision-course horizon (as
-//! `launch` does; recorded in `soak.json`'s `run`).
+//! `--profile lean` (or `--lean`) and `--closing-s` soak the lean profile and the
+//! collision-course horizon (as `launch` does; recorded in `soak.json`'s `run`).
 //! `--split` soaks the two-domain set-up of `launch --split` (feed + planner in one iceoryx2
 //! domain, the simulator and this monitor in the other, two bridges over Zenoh on loopback;
 //! the bridges are reported like the daemons; the file census counts the robot's domain).
@@ -24,7 +24,7 @@ use std::time::Duration;
 use clap::Parser;
 use ipc_types::MAX_OBSTACLES;
 use ipc_types::scenario::Scenario;
-use node_runtime::cli::{parse_namespace, parse_prefix};
+use node_runtime::cli::{ProfileArgs, parse_namespace, parse_prefix};
 use node_runtime::ranges::{int, path, real, tools as range};
 use tools::launch::default_scenario;
 use tools::proc::{refresh_daemons, unique_name};
@@ -112,10 +112,9 @@ struct Args {
     /// The loopback TCP port of --split's Zenoh link (default: a free one).
     #[arg(long, requires = "split", value_parser = int::<u16>(&range::PORT))]
     port: Option<u16>,
-    /// The lean profile: `planner-daemon --lean` and `robot-sim --caution now` (shorter
-    /// trips, more contacts: docs/dynamic-tuning/README.md).
-    #[arg(long)]
-    lean: bool,
+    /// The dynamic safety profile, passed to the planner and the simulator alike.
+    #[command(flatten)]
+    profile: ProfileArgs,
     /// A moving robot on a collision course with an obstacle within this time evades
     /// (`planner-daemon --closing-s`; s, 0 = off).
     #[arg(long, default_value_t = 0.0, value_parser = real(&range::CLOSING_S), allow_hyphen_values = true)]
@@ -197,7 +196,7 @@ fn main() -> ExitCode {
         });
     }
     system.seed = args.seed;
-    system.lean = args.lean;
+    system.profile = args.profile.profile();
     system.closing_s = args.closing_s;
     system.budget_ms = args.budget_ms;
     system.echo = args.verbose;

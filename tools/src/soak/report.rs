@@ -98,7 +98,7 @@ pub struct RunInfo {
     pub max_step: Option<f64>,
     /// Seed of the feed and the planner.
     pub seed: u64,
-    /// The lean profile (`planner-daemon --lean`, `robot-sim --caution now`).
+    /// The lean profile (`--profile lean` to the planner and the simulator).
     pub lean: bool,
     /// `planner-daemon --closing-s` (s; 0: off).
     pub closing_s: f64,

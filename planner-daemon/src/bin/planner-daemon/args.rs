@@ -6,7 +6,7 @@ use std::time::Duration;
 use clap::Parser;
 use ipc_types::STATIC_PERIOD_S;
 use ipc_types::scenario::Scenario;
-use node_runtime::cli::NodeArgs;
+use node_runtime::cli::{NodeArgs, ProfileArgs};
 use node_runtime::ranges::{self, int, real};
 use planner::optim::Budget;
 use planner::plan::PlannerConfig;
@@ -67,12 +67,10 @@ pub struct Args {
     /// 1000000).
     #[arg(long, default_value_t = 3, value_parser = int::<u32>(&ranges::PLANNER_STALE_PERIODS))]
     pub stale_periods: u32,
-    /// The planner's side of the lean profile: the time-aware cost weighs 0.3, motion margins
-    /// leave half of an open gap open, the refined planner checks for detours. Shorter trips
-    /// and more contacts (docs/dynamic-tuning/README.md); pair it with `robot-sim --caution
-    /// now`, as `launch --lean` does.
-    #[arg(long)]
-    pub lean: bool,
+    /// The dynamic safety profile (`--profile cautious|lean`, `--lean`): this daemon takes
+    /// the planner's half; pair it with `robot-sim --profile`, as `launch` does.
+    #[command(flatten)]
+    pub profile: ProfileArgs,
     /// A moving robot on a collision course with an obstacle within this time evades too (s,
     /// 0 to 10; 0: only a standing robot evades; docs/dynamic-tuning/README.md).
     #[arg(long, default_value_t = 0.0, value_parser = real(&ranges::CLOSING_S), allow_hyphen_values = true)]
@@ -105,15 +103,17 @@ impl Args {
             closing_s: self.closing_s,
             ..ReplanConfig::default()
         };
-        if self.lean { config.lean() } else { config }
+        config.with_profile(self.profile.profile())
     }
 
     /// The planner's configuration for `scenario` at `clearance`: the planner flags', with
-    /// the detour check of `--lean`.
+    /// the refined planner's half of the profile (the lean one's detour check).
     pub fn planner_config(&self, scenario: &Scenario, clearance: f64) -> PlannerConfig {
-        let mut config = self.planner.config(scenario, clearance, true);
-        config.refined.detour_check |= self.lean;
-        config
+        let config = self.planner.config(scenario, clearance, true);
+        PlannerConfig {
+            refined: config.refined.clone().with_profile(self.profile.profile()),
+            ..config
+        }
     }
 
     /// The planning budget of one cycle.
@@ -136,6 +136,7 @@ impl Args {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ipc_types::Profile;
     use std::path::PathBuf;
 
     fn parse(extra: &[&str]) -> Result<Args, clap::Error> {
@@ -194,7 +195,13 @@ mod tests {
                 closing_s: 0.3,
                 ..ReplanConfig::default()
             }
-            .lean()
+            .with_profile(Profile::Lean)
+        );
+        assert_eq!(
+            parse(&["--profile", "lean", "--closing-s", "0.3"])
+                .unwrap()
+                .replan_config(),
+            sut.replan_config()
         );
         let scenario = Scenario::load("../scenarios/paper-dynamic.toml").expect("it loads");
         let lean = sut.planner_config(&scenario, 0.3);

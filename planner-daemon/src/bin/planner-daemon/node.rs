@@ -86,6 +86,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         budget_ms = args.budget_ms,
         clearance_m = clearance,
         motion_periods = args.motion_periods,
+        profile = %args.profile.profile(),
         stale_ms = stale_after.as_millis() as u64,
         "ready"
     );

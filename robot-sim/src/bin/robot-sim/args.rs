@@ -10,7 +10,7 @@ use std::time::Duration;
 use clap::Parser;
 use ipc_types::scenario::Scenario;
 use ipc_types::{Point2, Pose2, STATIC_PERIOD_S};
-use node_runtime::cli::NodeArgs;
+use node_runtime::cli::{NodeArgs, ProfileArgs};
 use node_runtime::ranges::{self, int, real};
 use robot_sim::{Caution, EncoderNoise, SafetyParams, SimParams};
 
@@ -49,20 +49,12 @@ pub struct Args {
     /// Encoder ticks per wheel revolution (1 to 1000000).
     #[arg(long, default_value_t = 1024, value_parser = int::<u32>(&ranges::TICKS_PER_REV))]
     pub ticks_per_rev: u32,
-    /// How far ahead the safety layer grows a moving obstacle's region: ahead (by each step
-    /// of its look-ahead, the default) or now (where the speed bound reaches since the
-    /// snapshot: the lean profile's, shorter trips and more contacts; see
-    /// docs/dynamic-tuning/README.md).
-    #[arg(long, default_value = "ahead", value_parser = parse_caution)]
-    pub caution: Caution,
-}
-
-fn parse_caution(s: &str) -> Result<Caution, String> {
-    match s {
-        "ahead" => Ok(Caution::Ahead),
-        "now" => Ok(Caution::Now),
-        other => Err(format!("unknown caution '{other}' (expected ahead or now)")),
-    }
+    /// The dynamic safety profile (`--profile cautious|lean`, `--lean`): this simulator
+    /// takes the robot's half, how far ahead its safety layer grows a moving obstacle's
+    /// region (cautious: by each step of its look-ahead; lean: only where the speed bound
+    /// reaches since the snapshot). Pair it with `planner-daemon --profile`, as `launch` does.
+    #[command(flatten)]
+    pub profile: ProfileArgs,
 }
 
 /// Everything the simulator's node needs, validated.
@@ -106,7 +98,7 @@ impl SimConfig {
         };
         let params = SimParams {
             safety: params.safety.map(|s| SafetyParams {
-                caution: args.caution,
+                caution: Caution::from(args.profile.profile()),
                 ..s
             }),
             ..params
@@ -153,7 +145,7 @@ mod tests {
             &["--period-ms", "0.5"],
             &["--goal", "1,2,3"],
             &["--namespace", ""],
-            &["--caution", "sideways"],
+            &["--profile", "sideways"],
         ] {
             assert_eq!(args(bad).unwrap_err().exit_code(), 2, "{bad:?}");
         }
@@ -170,7 +162,7 @@ mod tests {
         assert_eq!((c.params.robot_radius, c.params.ticks_per_rev), (0.2, 1024));
         assert_eq!(c.params.noise, EncoderNoise::default());
         assert_eq!(c.params.safety, SimParams::default().safety);
-        let lean = config(&["--scenario", DYNAMIC, "--caution", "now"]).unwrap();
+        let lean = config(&["--scenario", DYNAMIC, "--profile", "lean"]).unwrap();
         let layer = lean.params.safety.expect("the layer stays on");
         assert_eq!(layer.caution, Caution::Now);
         assert_eq!(

@@ -58,6 +58,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         dt_ms = cfg.dt.as_secs_f64() * 1e3,
         max_path_age_ms = cfg.params.max_path_age_ns as f64 / 1e6,
         robot_radius = cfg.params.robot_radius,
+        caution = ?cfg.params.safety.map(|s| s.caution),
         "ready"
     );
     info!("stopped: {}", StopReason::WaitingForPath.describe());
