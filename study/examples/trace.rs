@@ -3,9 +3,9 @@
 //! ```text
 //! cargo run --release -p study --example trace -- scenarios/paper-dynamic.toml 16 [max_s]
 //! ```
-//! Prints one line per planning cycle (time, robot position and status bits, path status,
-//! reason, phase, end point, clearance) and every contact, for finding out why a trial of
-//! the Monte Carlo study ended as it did. Uses the study's defaults (refined hybrid, 10 000
+//! Prints one line per planning cycle (time, robot position, speed, distance driven and
+//! status bits, path status, reason, the path's length and end point, clearance) and every
+//! contact, for finding out why a trial of the Monte Carlo study ended as it did. Uses the study's defaults (refined hybrid, 10 000
 //! evaluations per replan, the daemon's reaction to moving obstacles).
 
 use ipc_types::scenario::Scenario;
@@ -79,15 +79,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let s = run.state().copied().unwrap_or_default();
         if let Some(c) = cycle {
             let m = c.msg;
+            let points: Vec<_> = m.points().collect();
+            let len: f64 = points.windows(2).map(|w| w[0].dist(w[1])).sum();
+            let end = points.last().map_or((f64::NAN, f64::NAN), |p| (p.x, p.y));
             println!(
-                "{t:6.2} s  at ({:6.2}, {:6.2}) v {:4.2} bits {:3}  path {:8} {:15} end {:?} clear {:+.3}",
+                "{t:6.2} s  at ({:6.2}, {:6.2}) v {:5.2} driven {:6.2} m  bits {:3}  path {:8} {:15} \
+                 {len:5.2} m to ({:5.2}, {:5.2}) clear {:+.3}",
                 s.truth.x,
                 s.truth.y,
                 s.v_mps,
+                run.sim().distance(),
                 s.status,
                 path_status_name(m.status).unwrap_or("?"),
                 path_reason_name(m.reason).unwrap_or("?"),
-                m.points().last(),
+                end.0,
+                end.1,
                 m.min_clearance_m,
             );
         }
