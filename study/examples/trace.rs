@@ -74,6 +74,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("trial {k}: start {start:?} goal {goal:?}");
     let mut contacts = 0;
     while run.ticks() as f64 * params.dt < max_s && run.sim().motion() != Motion::Reached {
+        let before = run.state().copied().unwrap_or_default();
         let cycle = run.step();
         let t = run.ticks() as f64 * params.dt;
         let s = run.state().copied().unwrap_or_default();
@@ -84,7 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let end = points.last().map_or((f64::NAN, f64::NAN), |p| (p.x, p.y));
             println!(
                 "{t:6.2} s  at ({:6.2}, {:6.2}) v {:5.2} driven {:6.2} m  bits {:3}  path {:8} {:15} \
-                 {len:5.2} m to ({:5.2}, {:5.2}) clear {:+.3}",
+                 {len:5.2} m to ({:5.2}, {:5.2}) clear {:+.3}  (before: v {:5.2} bits {})",
                 s.truth.x,
                 s.truth.y,
                 s.v_mps,
@@ -95,6 +96,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 end.0,
                 end.1,
                 m.min_clearance_m,
+                before.v_mps,
+                before.status,
             );
         }
         for c in &run.contacts()[contacts..] {
