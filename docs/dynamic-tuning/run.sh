@@ -13,17 +13,14 @@ cd "$(dirname "$0")/../.."
 bin=${1:--}
 out=${2:-docs/dynamic-tuning/now}
 shift $(($# < 2 ? $# : 2))
-if [ "$bin" = - ]; then
-  cargo build --release --bin montecarlo
-  bin=target/release/montecarlo
-fi
+if [ "$bin" = - ]; then bin=; fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+MONTECARLO=$bin docs/dynamic-tuning/sets.sh "$tmp" \
+  "paper-dynamic:100 paper-dynamic:200 paper-dynamic:300 paper-dynamic:400" "$@" >/dev/null
 for first in 100 200 300 400; do
-  "$bin" --scenario scenarios/paper-dynamic.toml --algorithms refined \
-    --first-trial "$first" --trials 50 --out "$tmp/$first" "$@" >/dev/null
   mkdir -p "$out/seeds-$first"
-  cp "$tmp/$first/trials.csv" "$tmp/$first/report.md" "$out/seeds-$first/"
+  cp "$tmp/paper-dynamic-$first/trials.csv" "$tmp/paper-dynamic-$first/report.md" "$out/seeds-$first/"
 done
 python3 - "$out" <<'PY' | tee "$out/summary.txt"
 import csv, sys

@@ -6,19 +6,24 @@
 #
 #   docs/dynamic-tuning/sets.sh OUT "dyn-fast:100 dyn-obst24:100" [montecarlo flags]
 #
-# SCENARIO:FIRST is scenarios/SCENARIO.toml, trials FIRST..FIRST+49.
+# SCENARIO:FIRST is scenarios/SCENARIO.toml, trials FIRST..FIRST+49. MONTECARLO=BINARY runs
+# another build (a baseline) instead of this one's.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=$1
 sets=$2
 shift 2
-cargo build --release --bin montecarlo
+bin=${MONTECARLO:-}
+if [ -z "$bin" ]; then
+  cargo build --release --bin montecarlo
+  bin=./target/release/montecarlo
+fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for set in $sets; do
   scenario=${set%:*}
   first=${set#*:}
-  ./target/release/montecarlo --scenario "scenarios/$scenario.toml" --algorithms refined \
+  "$bin" --scenario "scenarios/$scenario.toml" --algorithms refined \
     --first-trial "$first" --trials 50 --out "$tmp/$set" "$@" >/dev/null
   mkdir -p "$out/$scenario-$first"
   cp "$tmp/$set/trials.csv" "$tmp/$set/report.md" "$out/$scenario-$first/"
