@@ -363,6 +363,26 @@ mod tests {
     }
 
     #[test]
+    fn the_study_applies_each_half_of_the_profile_as_the_daemons_do() {
+        let cautious = DynamicParams::default();
+        assert_eq!(cautious.profile, Profile::Cautious);
+        assert_eq!(cautious.replan_config(), ReplanConfig::default());
+        assert_eq!(cautious.caution(), Caution::Ahead);
+        assert!(!cautious.refined(RefinedOptions::default()).detour_check);
+        let lean = DynamicParams {
+            profile: Profile::Lean,
+            ..cautious
+        };
+        assert_eq!(
+            lean.replan_config(),
+            ReplanConfig::default().with_profile(Profile::Lean)
+        );
+        assert_ne!(lean.replan_config(), ReplanConfig::default());
+        assert_eq!(lean.caution(), Caution::Now);
+        assert!(lean.refined(RefinedOptions::default()).detour_check);
+    }
+
+    #[test]
     fn budgets_must_be_positive() {
         assert!(check_budget(Budget::Evaluations(0)).is_err());
         assert!(check_budget(Budget::Time(std::time::Duration::ZERO)).is_err());
