@@ -1,77 +1,48 @@
 //! One dynamic trial, cycle by cycle: what the replanner published and what the robot did.
 //!
 //! ```text
-//! cargo run --release -p study --example trace -- scenarios/paper-dynamic.toml 16 [max_s]
+//! cargo run --release -p study --example trace -- scenarios/paper-dynamic.toml 16 [max_s] [cautious|lean]
 //! ```
 //! Prints one line per planning cycle (time, robot position, speed, distance driven and
-//! status bits, path status, reason, the path's length and end point, clearance) and every
-//! contact, for finding out why a trial of the Monte Carlo study ended as it did. Uses the study's defaults (refined hybrid, 10 000
-//! evaluations per replan, the daemon's reaction to moving obstacles).
+//! status bits, path status, reason, the path's length and end point, clearance, and the
+//! robot's speed and bits on the state the cycle was planned from) and every contact, for
+//! finding out why a trial of the Monte Carlo study ended as it did. It runs the study's own
+//! closed loop ([`study::montecarlo::dynamic_trial::closed_loop`]) with the study's defaults
+//! (refined hybrid, 100 agents, 10 000 evaluations per replan, the daemon's reaction to moving
+//! obstacles) and the given profile, so a trial's line-by-line story ends where the study's
+//! `trials.csv` row does.
 
 use ipc_types::scenario::Scenario;
-use ipc_types::{Pose2, path_reason_name, path_status_name};
-use obstacle_feed::{Dynamics, ObstacleField};
-use planner::Planner;
+use ipc_types::{Profile, path_reason_name, path_status_name};
 use planner::optim::Budget;
-use planner::path::PathParams;
-use planner::plan::PlannerConfig;
-use planner::replan::Replanner;
-use robot_sim::{Motion, Sim, SimParams};
-use study::closed_loop::{ClosedLoop, LoopTiming};
+use robot_sim::Motion;
 use study::montecarlo::DynamicParams;
-use study::trial::TrialDraw;
+use study::montecarlo::config::Contender;
+use study::montecarlo::dynamic_trial::closed_loop;
+use study::montecarlo::static_trial::TrialSetup;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let file = args
         .get(1)
         .map_or("scenarios/paper-dynamic.toml", String::as_str);
-    let k: u64 = args.get(2).map_or(Ok(0), |s| s.parse())?;
+    let k: usize = args.get(2).map_or(Ok(0), |s| s.parse())?;
     let max_s: f64 = args.get(3).map_or(Ok(60.0), |s| s.parse())?;
+    let profile: Profile = args.get(4).map_or(Ok(Profile::default()), |s| s.parse())?;
     let scn = Scenario::load(file)?;
-    let mut params = DynamicParams::default();
-    if let Ok(mp) = std::env::var("MP") {
-        params.replan.motion_periods = mp.parse()?;
-    }
-    let dynamics = scn.dynamics.map(|d| Dynamics {
-        period_s: d.period_s,
-        radius: d.radius,
-        max_step: d.max_step,
-    });
-    let field = ObstacleField::new(&scn.obstacles, dynamics, k)?;
-    let (start, goal) = scn.trial_endpoints(k, params.clearance);
-    let period = dynamics.map_or(0.2, |d| d.period_s);
-    let sim = Sim::new(
-        SimParams {
-            robot_radius: params.robot_radius,
-            max_path_age_ns: (params.stale_periods * period * 1e9) as u64,
-            ..SimParams::default()
-        },
-        Pose2::new(start.x, start.y, scn.start_heading),
-        goal,
-    )?;
-    let cfg = PlannerConfig {
-        path: PathParams {
-            clearance: params.clearance,
-            ..PathParams::default()
-        },
-        bounds: [scn.lb, scn.ub],
-        ..PlannerConfig::default()
+    let params = DynamicParams {
+        profile,
+        ..DynamicParams::default()
     };
-    let replanner = Replanner::new(
-        Planner::new(cfg, k)?,
-        Budget::Evaluations(10_000),
-        start,
-        goal,
-    )
-    .with_config(params.replan);
-    let timing = LoopTiming {
-        dt: params.dt,
-        period_ticks: (period / params.dt).round() as u64,
-        latency_ns: (params.latency_s * 1e9) as u64,
+    let setup = TrialSetup {
+        scenario: &scn,
+        contender: Contender::Refined,
+        budget: Budget::Evaluations(10_000),
+        agents: 100,
+        keep_figure: false,
     };
-    let mut run = ClosedLoop::new(field, replanner, sim, timing);
-    println!("trial {k}: start {start:?} goal {goal:?}");
+    let (mut run, start, goal) = closed_loop(&setup, k, &params)?;
+    println!("trial {k} ({profile}): start {start:?} goal {goal:?}");
     let mut contacts = 0;
     while run.ticks() as f64 * params.dt < max_s && run.sim().motion() != Motion::Reached {
         let before = run.state().copied().unwrap_or_default();

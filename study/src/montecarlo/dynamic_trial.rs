@@ -47,12 +47,14 @@ struct FirstPlan {
     convergence: Vec<(f64, f64)>,
 }
 
-/// Trial `k` of dynamic mode (see the module docs).
-pub fn run_dynamic(
+/// Trial `k`'s closed loop, ready to step: the feed's field seeded with `k`, the replanner
+/// (the contender's planner with the profile's half, seeded with `k`) and the simulator at the
+/// trial's start, on `params`' clock. [`run_dynamic`] runs it; so does the trace example.
+pub fn closed_loop(
     setup: &TrialSetup<'_>,
     k: usize,
     params: &DynamicParams,
-) -> Result<TrialOutput, DynamicError> {
+) -> Result<(ClosedLoop, Point2, Point2), DynamicError> {
     let scn = setup.scenario;
     let setup_err = |e: &dyn std::fmt::Display| DynamicError::Setup(e.to_string());
     let dynamics = scn.dynamics.map(|d| Dynamics {
@@ -92,8 +94,16 @@ pub fn run_dynamic(
         period_ticks,
         latency_ns: (params.latency_s * 1e9) as u64,
     };
-    let mut run = ClosedLoop::new(field, replanner, sim, timing);
+    Ok((ClosedLoop::new(field, replanner, sim, timing), start, goal))
+}
 
+/// Trial `k` of dynamic mode (see the module docs).
+pub fn run_dynamic(
+    setup: &TrialSetup<'_>,
+    k: usize,
+    params: &DynamicParams,
+) -> Result<TrialOutput, DynamicError> {
+    let (mut run, start, goal) = closed_loop(setup, k, params)?;
     let max_ticks = (params.time_limit_s / params.dt).ceil() as u64;
     let mut trajectory = setup.keep_figure.then(|| vec![start]);
     let (mut replans, mut evals, mut iterations) = (0u64, 0u64, 0u64);
