@@ -176,6 +176,15 @@ impl Default for PlannerConfig {
 }
 
 impl PlannerConfig {
+    /// The planner's half of `profile` for the refined options
+    /// ([`RefinedOptions::with_profile`]); the rest of `self` is kept.
+    pub fn with_profile(self, profile: Profile) -> Self {
+        Self {
+            refined: self.refined.with_profile(profile),
+            ..self
+        }
+    }
+
     /// Checks every value a planner relies on (population, shares, margins).
     pub fn validate(&self) -> Result<(), PlanError> {
         if self.agents < 4 {

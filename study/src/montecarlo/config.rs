@@ -7,7 +7,7 @@ use std::str::FromStr;
 use ipc_types::Profile;
 use ipc_types::scenario::Scenario;
 use planner::optim::{Algorithm, Budget};
-use planner::plan::{RefinedOptions, Variant};
+use planner::plan::Variant;
 use planner::replan::ReplanConfig;
 use robot_sim::Caution;
 
@@ -170,7 +170,8 @@ pub struct DynamicParams {
     /// profile's half ([`DynamicParams::replan_config`]).
     pub replan: ReplanConfig,
     /// The dynamic safety profile ([`ipc_types::profile`]): its planner's half applies to
-    /// [`DynamicParams::replan`] and the refined planner, its robot's half to the safety
+    /// [`DynamicParams::replan`] and the refined planner
+    /// ([`planner::plan::PlannerConfig::with_profile`]), its robot's half to the safety
     /// layer, as in the daemons.
     pub profile: Profile,
 }
@@ -184,11 +185,6 @@ impl DynamicParams {
     /// How far ahead the robot's safety layer grows a moving obstacle's region.
     pub fn caution(&self) -> Caution {
         Caution::from(self.profile)
-    }
-
-    /// The refined planner's options of the profile (its detour check).
-    pub fn refined(&self, base: RefinedOptions) -> RefinedOptions {
-        base.with_profile(self.profile)
     }
 }
 
@@ -342,6 +338,7 @@ pub fn describe_budget(budget: Budget) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use planner::plan::RefinedOptions;
 
     #[test]
     fn contender_names_round_trip_and_unknown_is_an_error() {
@@ -368,7 +365,12 @@ mod tests {
         assert_eq!(cautious.profile, Profile::Cautious);
         assert_eq!(cautious.replan_config(), ReplanConfig::default());
         assert_eq!(cautious.caution(), Caution::Ahead);
-        assert!(!cautious.refined(RefinedOptions::default()).detour_check);
+        let detour = |p: &DynamicParams| {
+            RefinedOptions::default()
+                .with_profile(p.profile)
+                .detour_check
+        };
+        assert!(!detour(&cautious));
         let lean = DynamicParams {
             profile: Profile::Lean,
             ..cautious
@@ -379,7 +381,7 @@ mod tests {
         );
         assert_ne!(lean.replan_config(), ReplanConfig::default());
         assert_eq!(lean.caution(), Caution::Now);
-        assert!(lean.refined(RefinedOptions::default()).detour_check);
+        assert!(detour(&lean));
     }
 
     #[test]

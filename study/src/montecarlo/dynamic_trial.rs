@@ -16,7 +16,7 @@
 use ipc_types::{PATH_EVADE, PATH_OK, PATH_STANDOFF, Point2, Pose2};
 use obstacle_feed::{Dynamics, ObstacleField};
 use planner::PlanError;
-use planner::plan::{Planner, PlannerConfig};
+use planner::plan::Planner;
 use planner::replan::Replanner;
 use robot_sim::{Motion, SafetyParams, Sim, SimParams};
 
@@ -82,11 +82,8 @@ pub fn closed_loop(
     };
     let pose = Pose2::new(start.x, start.y, scn.start_heading);
     let sim = Sim::new(sim_params, pose, goal).map_err(|e| setup_err(&e))?;
-    let cfg = planner_config(setup, params.clearance, params.warm_start);
-    let cfg = PlannerConfig {
-        refined: params.refined(cfg.refined.clone()),
-        ..cfg
-    };
+    let cfg =
+        planner_config(setup, params.clearance, params.warm_start).with_profile(params.profile);
     let replanner = Replanner::new(Planner::new(cfg, k as u64)?, setup.budget, start, goal)
         .with_config(params.replan_config());
     let timing = LoopTiming {

@@ -77,6 +77,7 @@ fn convergence_csv(study: &Study) -> String {
 fn run_json(study: &Study, wall_s: Option<f64>) -> serde_json::Value {
     let cfg = &study.config;
     let d = &cfg.dynamic;
+    let replan = d.replan_config();
     let modes: Vec<_> = cfg
         .runs
         .iter()
@@ -106,10 +107,12 @@ fn run_json(study: &Study, wall_s: Option<f64>) -> serde_json::Value {
             "warm_start": d.warm_start,
             "profile": d.profile.name(),
             "safety_caution": format!("{:?}", d.caution()).to_lowercase(),
-            "timed_weight": d.replan_config().timed_weight,
-            "gap_left": d.replan_config().gap_left,
-            "closing_s": d.replan.closing_s,
-            "detour_check": d.refined(planner::plan::RefinedOptions::default()).detour_check,
+            "timed_weight": replan.timed_weight,
+            "gap_left": replan.gap_left,
+            "closing_s": replan.closing_s,
+            "detour_check": planner::plan::RefinedOptions::default()
+                .with_profile(d.profile)
+                .detour_check,
         },
         "modes": modes,
         "wall_s": wall_s,

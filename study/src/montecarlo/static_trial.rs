@@ -26,7 +26,7 @@ pub struct TrialSetup<'a> {
 }
 
 /// The planner configuration of `contender` with `clearance` (the dynamic mode adds its
-/// profile's half, [`planner::plan::RefinedOptions::with_profile`]).
+/// profile's half, [`PlannerConfig::with_profile`]).
 pub(super) fn planner_config(
     setup: &TrialSetup<'_>,
     clearance: f64,

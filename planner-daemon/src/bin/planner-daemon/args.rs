@@ -109,11 +109,9 @@ impl Args {
     /// The planner's configuration for `scenario` at `clearance`: the planner flags', with
     /// the refined planner's half of the profile (the lean one's detour check).
     pub fn planner_config(&self, scenario: &Scenario, clearance: f64) -> PlannerConfig {
-        let config = self.planner.config(scenario, clearance, true);
-        PlannerConfig {
-            refined: config.refined.clone().with_profile(self.profile.profile()),
-            ..config
-        }
+        self.planner
+            .config(scenario, clearance, true)
+            .with_profile(self.profile.profile())
     }
 
     /// The planning budget of one cycle.
