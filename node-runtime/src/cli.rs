@@ -97,7 +97,7 @@ pub struct ProfileArgs {
     /// Dynamic safety profile: cautious (the default) or lean (the planner passes closer and
     /// the robot's safety layer looks at where obstacles are now: shorter trips, more
     /// contacts; docs/dynamic-tuning/README.md).
-    #[arg(long, default_value = "cautious", value_parser = parse_profile)]
+    #[arg(long, default_value = "cautious")]
     pub profile: Profile,
     /// Short for `--profile lean`.
     #[arg(long, conflicts_with = "profile")]
@@ -113,11 +113,6 @@ impl ProfileArgs {
             self.profile
         }
     }
-}
-
-/// A clap value parser of a [`Profile`] name.
-pub fn parse_profile(s: &str) -> Result<Profile, String> {
-    s.parse()
 }
 
 /// The flags every daemon takes: the world, the namespace and the iceoryx2 domain.
