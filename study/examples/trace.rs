@@ -15,11 +15,12 @@
 use ipc_types::scenario::Scenario;
 use ipc_types::{Profile, path_reason_name, path_status_name};
 use planner::optim::Budget;
+use planner::plan::PlannerConfig;
 use robot_sim::Motion;
-use study::montecarlo::DynamicParams;
 use study::montecarlo::config::Contender;
 use study::montecarlo::dynamic_trial::closed_loop;
 use study::montecarlo::static_trial::TrialSetup;
+use study::montecarlo::{DEFAULT_REPLAN_EVALS, DynamicParams};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -37,8 +38,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let setup = TrialSetup {
         scenario: &scn,
         contender: Contender::Refined,
-        budget: Budget::Evaluations(10_000),
-        agents: 100,
+        budget: Budget::Evaluations(DEFAULT_REPLAN_EVALS),
+        agents: PlannerConfig::default().agents,
         keep_figure: false,
     };
     let (mut run, start, goal) = closed_loop(&setup, k, &params)?;

@@ -5,8 +5,9 @@
 //! path goes out up to a budget late, and the goal's path is planned on a snapshot that is
 //! already old. (Measured before this change, in the first 10-minute soaks of the lean
 //! profile, not committed: 7 such paths in each run, and in the 4-obstacle run every
-//! snapshot → path outlier of about 61 ms came at a new goal.) So a goal that comes within one budget of the next snapshot is planned
-//! on that snapshot: its first path comes at most one budget later, and on fresh obstacles.
+//! snapshot → path outlier of about 61 ms came at a new goal.) So a goal that comes within
+//! one budget of the next snapshot is planned on that snapshot: its first path comes at most
+//! one budget later, and on fresh obstacles.
 
 use std::time::{Duration, Instant};
 
