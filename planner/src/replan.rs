@@ -278,6 +278,11 @@ impl Replanner {
         &self.cfg
     }
 
+    /// The budget of one planning cycle (what [`Replanner::new`] was given).
+    pub fn budget(&self) -> Budget {
+        self.budget
+    }
+
     /// Counts a reject of `error` on `stream`.
     fn reject(&mut self, stream: Stream, error: MessageError) -> Rejected {
         Rejected {

@@ -116,12 +116,7 @@ impl Args {
 
     /// The planning budget of one cycle.
     pub fn budget(&self) -> Budget {
-        Budget::Time(self.budget_time())
-    }
-
-    /// `--budget-ms` as a duration.
-    pub fn budget_time(&self) -> Duration {
-        Duration::from_secs_f64(self.budget_ms / 1e3)
+        Budget::Time(Duration::from_secs_f64(self.budget_ms / 1e3))
     }
 
     /// How long without a snapshot before the path is stale: `stale_periods` obstacle periods.

@@ -73,7 +73,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         paths,
         replanner,
         stale_after,
-        budget: args.budget_time(),
         cadence: Cadence::default(),
         goal_pending: false,
         log: LogState::default(),
@@ -149,8 +148,6 @@ struct Daemon<'a> {
     paths: Topic<PlannedPath>,
     replanner: Replanner,
     stale_after: Duration,
-    /// The planning budget (a goal due within it of the next snapshot waits for it).
-    budget: Duration,
     cadence: Cadence,
     /// A new goal not planned for yet (deferred to the next snapshot).
     goal_pending: bool,
@@ -169,8 +166,9 @@ impl Daemon<'_> {
         }
         // A new goal alone, with the next snapshot due within the budget, is planned on it
         // (or at the first wake after it was due, should it not come or be rejected).
+        let budget = self.replanner.budget().time().unwrap_or(Duration::ZERO);
         let deferred =
-            self.goal_pending && !snapshot && self.cadence.defer_goal(Instant::now(), self.budget);
+            self.goal_pending && !snapshot && self.cadence.defer_goal(Instant::now(), budget);
         if deferred {
             debug!("new goal: planned on the next snapshot, due within the budget");
         } else if snapshot || self.goal_pending {
