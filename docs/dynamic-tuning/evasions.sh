@@ -1,6 +1,6 @@
 #!/bin/bash
 # Where the default profile's evasions begin, and how often its goal path jumps to a much
-# longer route: the trace example (study/examples/trace.rs, one line per planning cycle) over
+# longer route: the trace example (study/examples/trace.rs --csv, one row per planning cycle) over
 # the paper-dynamic tuning trials FIRST..FIRST+49 (default 100), summarised into
 # docs/dynamic-tuning/evasions.txt (or OUT).
 #
@@ -13,21 +13,20 @@ cargo build --release -p study --example trace
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 seq "$first" $((first + 49)) | xargs -P "$(nproc)" -I{} sh -c \
-  './target/release/examples/trace scenarios/paper-dynamic.toml {} > '"$tmp"'/{}.txt'
+  './target/release/examples/trace scenarios/paper-dynamic.toml {} --csv > '"$tmp"'/{}.csv 2>/dev/null'
 python3 - "$tmp" "$first" <<'PY' | tee "$out"
-import re, sys
+import csv, sys
 tmp, first = sys.argv[1], int(sys.argv[2])
-line = re.compile(r"\s*([\d.]+) s\s+at .* v\s+([-\d.]+) driven\s+([\d.]+) m\s+bits\s+(\d+)\s+"
-                  r"path (\S+)\s+\S+\s+([\d.]+) m .*\(before: v\s+([-\d.]+) bits (\d+)\)")
 SAFETY_STOP, EVADING = 1 << 7, 1 << 8
 starts = {"safety stop": 0, "evading already": 0, "standing": 0, "moving": 0}
 episodes = flips = 0
 chatter = 0.0
 for k in range(first, first + 50):
-    rows = [m.groups() for m in map(line.match, open(f"{tmp}/{k}.txt")) if m]
+    rows = list(csv.DictReader(open(f"{tmp}/{k}.csv")))
     prev_status, prev_len, cluster = None, None, None
-    for t, v, driven, bits, status, length, v_before, bits_before in rows:
-        t, driven, length, bits_before = float(t), float(driven), float(length), int(bits_before)
+    for r in rows:
+        t, driven, length = float(r["t_s"]), float(r["driven_m"]), float(r["length_m"])
+        status, v_before, bits_before = r["status"], r["v_before_mps"], int(r["bits_before"])
         if status == "EVADE" and prev_status != "EVADE":
             episodes += 1
             if bits_before & SAFETY_STOP:

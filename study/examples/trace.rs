@@ -1,16 +1,20 @@
 //! One dynamic trial, cycle by cycle: what the replanner published and what the robot did.
 //!
 //! ```text
-//! cargo run --release -p study --example trace -- scenarios/paper-dynamic.toml 16 [max_s] [cautious|lean]
+//! cargo run --release -p study --example trace -- scenarios/paper-dynamic.toml 16 [max_s] [cautious|lean] [--csv]
 //! ```
 //! Prints one line per planning cycle (time, robot position, speed, distance driven and
 //! status bits, path status, reason, the path's length and end point, clearance, and the
 //! robot's speed and bits on the state the cycle was planned from) and every contact, for
-//! finding out why a trial of the Monte Carlo study ended as it did. It runs the study's own
+//! finding out why a trial of the Monte Carlo study ended as it did. `--csv` prints the same
+//! cycles as CSV rows under a header, at the same precision (for scripts such as
+//! `docs/dynamic-tuning/evasions.sh`), and the contacts and the end on stderr. It runs the study's own
 //! closed loop ([`study::montecarlo::dynamic_trial::closed_loop`]) with the study's defaults
 //! (refined hybrid, 100 agents, 10 000 evaluations per replan, the daemon's reaction to moving
 //! obstacles) and the given profile, so a trial's line-by-line story ends where the study's
 //! `trials.csv` row does.
+
+use std::io::{self, Write};
 
 use ipc_types::scenario::Scenario;
 use ipc_types::{Profile, path_reason_name, path_status_name};
@@ -23,7 +27,22 @@ use study::montecarlo::static_trial::TrialSetup;
 use study::montecarlo::{DEFAULT_REPLAN_EVALS, DynamicParams};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
+    match run() {
+        // Output piped into `head` and the like: its reader has seen enough.
+        Err(e)
+            if e.downcast_ref::<io::Error>().map(io::Error::kind)
+                == Some(io::ErrorKind::BrokenPipe) =>
+        {
+            Ok(())
+        }
+        other => other,
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
+    let mut out = io::stdout().lock();
+    let csv = std::env::args().any(|a| a == "--csv");
+    let args: Vec<String> = std::env::args().filter(|a| a != "--csv").collect();
     let file = args
         .get(1)
         .map_or("scenarios/paper-dynamic.toml", String::as_str);
@@ -43,7 +62,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         keep_figure: false,
     };
     let (mut run, start, goal) = closed_loop(&setup, k, &params)?;
-    println!("trial {k} ({profile}): start {start:?} goal {goal:?}");
+    if csv {
+        writeln!(out, "{CSV_HEADER}")?;
+    } else {
+        writeln!(out, "trial {k} ({profile}): start {start:?} goal {goal:?}")?;
+    }
     let mut contacts = 0;
     while run.ticks() as f64 * params.dt < max_s && run.sim().motion() != Motion::Reached {
         let before = run.state().copied().unwrap_or_default();
@@ -55,34 +78,106 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let points: Vec<_> = m.points().collect();
             let len: f64 = points.windows(2).map(|w| w[0].dist(w[1])).sum();
             let end = points.last().map_or((f64::NAN, f64::NAN), |p| (p.x, p.y));
-            println!(
-                "{t:6.2} s  at ({:6.2}, {:6.2}) v {:5.2} driven {:6.2} m  bits {:3}  path {:8} {:15} \
-                 {len:5.2} m to ({:5.2}, {:5.2}) clear {:+.3}  (before: v {:5.2} bits {})",
-                s.truth.x,
-                s.truth.y,
-                s.v_mps,
-                run.sim().distance(),
-                s.status,
-                path_status_name(m.status).unwrap_or("?"),
-                path_reason_name(m.reason).unwrap_or("?"),
-                end.0,
-                end.1,
-                m.min_clearance_m,
-                before.v_mps,
-                before.status,
-            );
+            let row = Row {
+                t,
+                x: s.truth.x,
+                y: s.truth.y,
+                v: s.v_mps,
+                driven: run.sim().distance(),
+                bits: s.status,
+                status: path_status_name(m.status).unwrap_or("?"),
+                reason: path_reason_name(m.reason).unwrap_or("?"),
+                len,
+                end,
+                clear: m.min_clearance_m,
+                v_before: before.v_mps,
+                bits_before: before.status,
+            };
+            writeln!(out, "{}", if csv { row.csv() } else { row.text() })?;
         }
         for c in &run.contacts()[contacts..] {
-            println!("        CONTACT {}", c.describe());
+            let line = format!("        CONTACT {}", c.describe());
+            if csv {
+                eprintln!("{line}");
+            } else {
+                writeln!(out, "{line}")?;
+            }
         }
         contacts = run.contacts().len();
     }
-    println!(
+    let end = format!(
         "end: {:?} after {:.2} s, {} contacts, trapped {}",
         run.sim().motion(),
         run.ticks() as f64 * params.dt,
         run.contacts().len(),
         run.replanner().trapped()
     );
+    if csv {
+        eprintln!("{end}");
+    } else {
+        writeln!(out, "{end}")?;
+    }
     Ok(())
+}
+
+const CSV_HEADER: &str = "t_s,x_m,y_m,v_mps,driven_m,bits,status,reason,length_m,end_x_m,end_y_m,clearance_m,v_before_mps,bits_before";
+
+/// One planning cycle: the robot after it, the path it published, the state it planned from.
+struct Row {
+    t: f64,
+    x: f64,
+    y: f64,
+    v: f64,
+    driven: f64,
+    bits: u32,
+    status: &'static str,
+    reason: &'static str,
+    len: f64,
+    end: (f64, f64),
+    clear: f64,
+    v_before: f64,
+    bits_before: u32,
+}
+
+impl Row {
+    fn text(&self) -> String {
+        format!(
+            "{:6.2} s  at ({:6.2}, {:6.2}) v {:5.2} driven {:6.2} m  bits {:3}  path {:8} {:15} \
+             {:5.2} m to ({:5.2}, {:5.2}) clear {:+.3}  (before: v {:5.2} bits {})",
+            self.t,
+            self.x,
+            self.y,
+            self.v,
+            self.driven,
+            self.bits,
+            self.status,
+            self.reason,
+            self.len,
+            self.end.0,
+            self.end.1,
+            self.clear,
+            self.v_before,
+            self.bits_before,
+        )
+    }
+
+    fn csv(&self) -> String {
+        format!(
+            "{:.2},{:.2},{:.2},{:.2},{:.2},{},{},{},{:.2},{:.2},{:.2},{:.3},{:.2},{}",
+            self.t,
+            self.x,
+            self.y,
+            self.v,
+            self.driven,
+            self.bits,
+            self.status,
+            self.reason,
+            self.len,
+            self.end.0,
+            self.end.1,
+            self.clear,
+            self.v_before,
+            self.bits_before,
+        )
+    }
 }
