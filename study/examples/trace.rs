@@ -140,44 +140,52 @@ struct Row {
 }
 
 impl Row {
+    /// The fields at the precision both formats print.
+    fn cells(&self) -> [String; 14] {
+        let f2 = |x: f64| format!("{x:.2}");
+        [
+            f2(self.t),
+            f2(self.x),
+            f2(self.y),
+            f2(self.v),
+            f2(self.driven),
+            self.bits.to_string(),
+            self.status.to_owned(),
+            self.reason.to_owned(),
+            f2(self.len),
+            f2(self.end.0),
+            f2(self.end.1),
+            format!("{:+.3}", self.clear),
+            f2(self.v_before),
+            self.bits_before.to_string(),
+        ]
+    }
+
     fn text(&self) -> String {
+        let [
+            t,
+            x,
+            y,
+            v,
+            driven,
+            bits,
+            status,
+            reason,
+            len,
+            ex,
+            ey,
+            clear,
+            vb,
+            bb,
+        ] = self.cells();
         format!(
-            "{:6.2} s  at ({:6.2}, {:6.2}) v {:5.2} driven {:6.2} m  bits {:3}  path {:8} {:15} \
-             {:5.2} m to ({:5.2}, {:5.2}) clear {:+.3}  (before: v {:5.2} bits {})",
-            self.t,
-            self.x,
-            self.y,
-            self.v,
-            self.driven,
-            self.bits,
-            self.status,
-            self.reason,
-            self.len,
-            self.end.0,
-            self.end.1,
-            self.clear,
-            self.v_before,
-            self.bits_before,
+            "{t:>6} s  at ({x:>6}, {y:>6}) v {v:>5} driven {driven:>6} m  bits {bits:>3}  path \
+             {status:8} {reason:15} {len:>5} m to ({ex:>5}, {ey:>5}) clear {clear}  (before: v \
+             {vb:>5} bits {bb})"
         )
     }
 
     fn csv(&self) -> String {
-        format!(
-            "{:.2},{:.2},{:.2},{:.2},{:.2},{},{},{},{:.2},{:.2},{:.2},{:.3},{:.2},{}",
-            self.t,
-            self.x,
-            self.y,
-            self.v,
-            self.driven,
-            self.bits,
-            self.status,
-            self.reason,
-            self.len,
-            self.end.0,
-            self.end.1,
-            self.clear,
-            self.v_before,
-            self.bits_before,
-        )
+        self.cells().join(",")
     }
 }
