@@ -22,18 +22,17 @@ starts = {"safety stop": 0, "evading already": 0, "standing": 0, "moving": 0}
 episodes = flips = 0
 chatter = 0.0
 for k in range(first, first + 50):
-    rows = list(csv.DictReader(open(f"{tmp}/{k}.csv")))
     prev_status, prev_len, cluster = None, None, None
-    for r in rows:
+    for r in csv.DictReader(open(f"{tmp}/{k}.csv")):
         t, driven, length = float(r["t_s"]), float(r["driven_m"]), float(r["length_m"])
-        status, v_before, bits_before = r["status"], r["v_before_mps"], int(r["bits_before"])
+        status, v_before, bits_before = r["status"], float(r["v_before_mps"]), int(r["bits_before"])
         if status == "EVADE" and prev_status != "EVADE":
             episodes += 1
             if bits_before & SAFETY_STOP:
                 starts["safety stop"] += 1
             elif bits_before & EVADING:
                 starts["evading already"] += 1
-            elif abs(float(v_before)) < 0.02:
+            elif abs(v_before) < 0.02:
                 starts["standing"] += 1
             else:
                 starts["moving"] += 1

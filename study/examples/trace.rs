@@ -19,6 +19,7 @@ use std::io::{self, Write};
 use ipc_types::scenario::Scenario;
 use ipc_types::{Profile, path_reason_name, path_status_name};
 use planner::optim::Budget;
+use planner::path::polyline_length;
 use planner::plan::PlannerConfig;
 use robot_sim::Motion;
 use study::montecarlo::config::Contender;
@@ -76,32 +77,33 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         if let Some(c) = cycle {
             let m = c.msg;
             let points: Vec<_> = m.points().collect();
-            let len: f64 = points.windows(2).map(|w| w[0].dist(w[1])).sum();
             let end = points.last().map_or((f64::NAN, f64::NAN), |p| (p.x, p.y));
-            let row = Row {
-                t,
-                x: s.truth.x,
-                y: s.truth.y,
-                v: s.v_mps,
-                driven: run.sim().distance(),
-                bits: s.status,
-                status: path_status_name(m.status).unwrap_or("?"),
-                reason: path_reason_name(m.reason).unwrap_or("?"),
-                len,
-                end,
-                clear: m.min_clearance_m,
-                v_before: before.v_mps,
-                bits_before: before.status,
-            };
-            writeln!(out, "{}", if csv { row.csv() } else { row.text() })?;
+            let f2 = |x: f64| format!("{x:.2}");
+            // The fields at the precision both formats print.
+            let cells = [
+                f2(t),
+                f2(s.truth.x),
+                f2(s.truth.y),
+                f2(s.v_mps),
+                f2(run.sim().distance()),
+                s.status.to_string(),
+                path_status_name(m.status).unwrap_or("?").to_owned(),
+                path_reason_name(m.reason).unwrap_or("?").to_owned(),
+                f2(polyline_length(&points)),
+                f2(end.0),
+                f2(end.1),
+                format!("{:+.3}", m.min_clearance_m),
+                f2(before.v_mps),
+                before.status.to_string(),
+            ];
+            if csv {
+                writeln!(out, "{}", cells.join(","))?;
+            } else {
+                writeln!(out, "{}", text_line(cells))?;
+            }
         }
         for c in &run.contacts()[contacts..] {
-            let line = format!("        CONTACT {}", c.describe());
-            if csv {
-                eprintln!("{line}");
-            } else {
-                writeln!(out, "{line}")?;
-            }
+            side_line(&mut out, csv, &format!("        CONTACT {}", c.describe()))?;
         }
         contacts = run.contacts().len();
     }
@@ -112,80 +114,42 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         run.contacts().len(),
         run.replanner().trapped()
     );
-    if csv {
-        eprintln!("{end}");
-    } else {
-        writeln!(out, "{end}")?;
-    }
-    Ok(())
+    Ok(side_line(&mut out, csv, &end)?)
 }
 
 const CSV_HEADER: &str = "t_s,x_m,y_m,v_mps,driven_m,bits,status,reason,length_m,end_x_m,end_y_m,clearance_m,v_before_mps,bits_before";
 
-/// One planning cycle: the robot after it, the path it published, the state it planned from.
-struct Row {
-    t: f64,
-    x: f64,
-    y: f64,
-    v: f64,
-    driven: f64,
-    bits: u32,
-    status: &'static str,
-    reason: &'static str,
-    len: f64,
-    end: (f64, f64),
-    clear: f64,
-    v_before: f64,
-    bits_before: u32,
+/// A line that is not a cycle (a contact, the end): on stdout in the text format, on stderr
+/// beside the CSV rows.
+fn side_line(out: &mut impl Write, csv: bool, line: &str) -> io::Result<()> {
+    if csv {
+        writeln!(io::stderr(), "{line}")
+    } else {
+        writeln!(out, "{line}")
+    }
 }
 
-impl Row {
-    /// The fields at the precision both formats print.
-    fn cells(&self) -> [String; 14] {
-        let f2 = |x: f64| format!("{x:.2}");
-        [
-            f2(self.t),
-            f2(self.x),
-            f2(self.y),
-            f2(self.v),
-            f2(self.driven),
-            self.bits.to_string(),
-            self.status.to_owned(),
-            self.reason.to_owned(),
-            f2(self.len),
-            f2(self.end.0),
-            f2(self.end.1),
-            format!("{:+.3}", self.clear),
-            f2(self.v_before),
-            self.bits_before.to_string(),
-        ]
-    }
-
-    fn text(&self) -> String {
-        let [
-            t,
-            x,
-            y,
-            v,
-            driven,
-            bits,
-            status,
-            reason,
-            len,
-            ex,
-            ey,
-            clear,
-            vb,
-            bb,
-        ] = self.cells();
-        format!(
-            "{t:>6} s  at ({x:>6}, {y:>6}) v {v:>5} driven {driven:>6} m  bits {bits:>3}  path \
-             {status:8} {reason:15} {len:>5} m to ({ex:>5}, {ey:>5}) clear {clear}  (before: v \
-             {vb:>5} bits {bb})"
-        )
-    }
-
-    fn csv(&self) -> String {
-        self.cells().join(",")
-    }
+/// One cycle's cells in the text format.
+fn text_line(cells: [String; 14]) -> String {
+    let [
+        t,
+        x,
+        y,
+        v,
+        driven,
+        bits,
+        status,
+        reason,
+        len,
+        ex,
+        ey,
+        clear,
+        vb,
+        bb,
+    ] = cells;
+    format!(
+        "{t:>6} s  at ({x:>6}, {y:>6}) v {v:>5} driven {driven:>6} m  bits {bits:>3}  path \
+         {status:8} {reason:15} {len:>5} m to ({ex:>5}, {ey:>5}) clear {clear}  (before: v \
+         {vb:>5} bits {bb})"
+    )
 }
