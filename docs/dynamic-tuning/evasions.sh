@@ -13,7 +13,7 @@ cargo build --release -p study --example trace
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 seq "$first" $((first + 49)) | xargs -P "$(nproc)" -I{} sh -c \
-  './target/release/examples/trace scenarios/paper-dynamic.toml {} --csv > '"$tmp"'/{}.csv 2>/dev/null'
+  './target/release/examples/trace scenarios/paper-dynamic.toml --trial {} --csv > '"$tmp"'/{}.csv 2>/dev/null'
 python3 - "$tmp" "$first" <<'PY' | tee "$out"
 import csv, sys
 tmp, first = sys.argv[1], int(sys.argv[2])

@@ -1,8 +1,10 @@
 //! One dynamic trial, cycle by cycle: what the replanner published and what the robot did.
 //!
 //! ```text
-//! cargo run --release -p study --example trace -- scenarios/paper-dynamic.toml 16 [max_s] [cautious|lean] [--csv]
+//! cargo run --release -p study --example trace -- [SCENARIO] [--trial K] [--max-s S] [--profile cautious|lean] [--csv]
 //! ```
+//! (`SCENARIO` defaults to `scenarios/paper-dynamic.toml`, `--trial` to 0, `--max-s` to the
+//! study's 60 s; `--help` lists the ranges.)
 //! Prints one line per planning cycle (time, robot position, speed, distance driven and
 //! status bits, path status, reason, the path's length and end point, clearance, and the
 //! robot's speed and bits on the state the cycle was planned from) and every contact, for
@@ -15,9 +17,14 @@
 //! `trials.csv` row does.
 
 use std::io::{self, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
 
 use ipc_types::scenario::Scenario;
-use ipc_types::{Profile, path_reason_name, path_status_name};
+use ipc_types::{path_reason_name, path_status_name};
+use node_runtime::cli::ProfileArgs;
 use planner::optim::Budget;
 use planner::path::polyline_length;
 use planner::plan::PlannerConfig;
@@ -27,30 +34,58 @@ use study::montecarlo::dynamic_trial::closed_loop;
 use study::montecarlo::static_trial::TrialSetup;
 use study::montecarlo::{DEFAULT_REPLAN_EVALS, DynamicParams};
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    match run() {
+/// One dynamic trial of the study, cycle by cycle.
+#[derive(Debug, Parser)]
+struct Args {
+    /// The dynamic scenario file.
+    #[arg(default_value = "scenarios/paper-dynamic.toml")]
+    scenario: PathBuf,
+    /// The trial (the study's start/goal draw and seed k).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=999_999))]
+    trial: u32,
+    /// Stop after this much simulated time (s), in (0, 3600]; the study's trials end at 60 s.
+    #[arg(long, default_value_t = 60.0, value_parser = max_s, allow_hyphen_values = true)]
+    max_s: f64,
+    /// The safety profile of the planner and the robot.
+    #[command(flatten)]
+    profile: ProfileArgs,
+    /// One CSV row per cycle under a header; contacts and the end on stderr.
+    #[arg(long)]
+    csv: bool,
+}
+
+/// `--max-s`: a finite time in (0, 3600] s.
+fn max_s(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= 3600.0 => Ok(v),
+        Ok(v) => Err(format!("{v} s is outside (0, 3600]")),
+        Err(e) => Err(format!("not a number: {e}")),
+    }
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
         // Output piped into `head` and the like: its reader has seen enough.
         Err(e)
             if e.downcast_ref::<io::Error>().map(io::Error::kind)
                 == Some(io::ErrorKind::BrokenPipe) =>
         {
-            Ok(())
+            ExitCode::SUCCESS
         }
-        other => other,
+        Err(e) => {
+            eprintln!("trace: {e}");
+            ExitCode::FAILURE
+        }
     }
 }
 
-fn run() -> Result<(), Box<dyn std::error::Error>> {
+fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let mut out = io::stdout().lock();
-    let csv = std::env::args().any(|a| a == "--csv");
-    let args: Vec<String> = std::env::args().filter(|a| a != "--csv").collect();
-    let file = args
-        .get(1)
-        .map_or("scenarios/paper-dynamic.toml", String::as_str);
-    let k: usize = args.get(2).map_or(Ok(0), |s| s.parse())?;
-    let max_s: f64 = args.get(3).map_or(Ok(60.0), |s| s.parse())?;
-    let profile: Profile = args.get(4).map_or(Ok(Profile::default()), |s| s.parse())?;
-    let scn = Scenario::load(file)?;
+    let (csv, k, max_s) = (args.csv, args.trial as usize, args.max_s);
+    let profile = args.profile.profile();
+    let scn = Scenario::load(&args.scenario)?;
     let params = DynamicParams {
         profile,
         ..DynamicParams::default()
