@@ -9,12 +9,15 @@
 //!   the report and its figures;
 //! - [`stats`]: the Wilcoxon rank-sum test as MATLAB's `ranksum` (SPEC §7);
 //! - [`plots`]: the SVG figures (paths, convergence, box plots, mean ± std);
-//! - [`worlds`]: the random-world benchmark (issue 12).
+//! - [`worlds`]: the random-world benchmark (issue 12);
+//! - [`hindsight`]: the shortest contact-free trip with full foresight, a yardstick for the
+//!   dynamic study.
 //!
 //! The flags the two binaries share (budgets, population size) are in `src/bin/common/cli.rs`,
 //! outside the library: the library parses no command line.
 
 pub mod closed_loop;
+pub mod hindsight;
 pub mod montecarlo;
 pub mod plots;
 pub mod stats;
