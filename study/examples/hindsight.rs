@@ -16,13 +16,10 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use clap::Parser;
-use ipc_types::Disc;
 use ipc_types::scenario::Scenario;
-use obstacle_feed::{Dynamics, ObstacleField};
 use robot_sim::SimParams;
-use study::hindsight::{Lattice, Query, Search, Trip};
+use study::hindsight::{Lattice, Search, TrialWorld, Trip};
 use study::montecarlo::DynamicParams;
-use study::trial::TrialDraw;
 
 /// The shortest contact-free trip with full foresight, per trial of a dynamic scenario.
 #[derive(Debug, Parser)]
@@ -86,56 +83,34 @@ struct Row {
 
 fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let scn = Scenario::load(&args.scenario)?;
-    let d = scn
-        .dynamics
-        .ok_or_else(|| format!("{}: no [dynamics]: not a dynamic scenario", scn.name))?;
-    let dynamics = Dynamics {
-        period_s: d.period_s,
-        radius: d.radius,
-        max_step: d.max_step,
-    };
     let study = DynamicParams::default();
     let follower = SimParams::default().follower;
     let lattice = Lattice {
         h: args.h,
         max_periods: args.max_periods.into(),
     };
-    let periods = (study.time_limit_s / d.period_s).ceil() as usize;
     let ks: Vec<u64> = (0..args.trials)
         .map(|i| u64::from(args.first_trial + i))
         .collect();
     let next = Mutex::new(ks.iter());
     let rows = Mutex::new(Vec::new());
     let trial = |search: &mut Search, k: u64| -> Result<Row, String> {
-        let mut field =
-            ObstacleField::new(&scn.obstacles, dynamics, k).map_err(|e| e.to_string())?;
-        let mut frames: Vec<Vec<Disc>> = Vec::with_capacity(periods + 1);
-        for _ in 0..=periods {
-            frames.push(field.current().to_vec());
-            field.step();
-        }
-        // The study's endpoints: drawn with its clearance, whatever the trip keeps.
-        let (start, goal) = scn.trial_endpoints(k, study.clearance);
-        let q = Query {
-            frames: &frames,
-            period_s: d.period_s,
-            v_max: follower.cruise_speed,
-            start,
-            goal,
-            goal_tolerance: follower.goal_tolerance,
-            clearance: args.clearance,
-            bounds: [scn.lb, scn.ub],
-            time_limit_s: study.time_limit_s,
-            max_length: args.max_factor * start.dist(goal),
-        };
+        let world = TrialWorld::new(&scn, k, study.clearance, study.time_limit_s)?;
+        let q = world.query(
+            follower.cruise_speed,
+            follower.goal_tolerance,
+            args.clearance,
+            study.time_limit_s,
+            args.max_factor,
+        );
         let t0 = Instant::now();
         let trip = search
             .shortest_trip(&q, lattice)
             .map_err(|e| e.to_string())?;
         Ok(Row {
             k,
-            start: (start.x, start.y),
-            goal: (goal.x, goal.y),
+            start: (world.start.x, world.start.y),
+            goal: (world.goal.x, world.goal.y),
             trip,
             expanded: search.expanded,
             ms: t0.elapsed().as_secs_f64() * 1e3,

@@ -31,7 +31,11 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
+use ipc_types::scenario::Scenario;
 use ipc_types::{Disc, Point2};
+use obstacle_feed::{Dynamics, ObstacleField};
+
+use crate::trial::TrialDraw;
 
 /// The lattice the search runs on.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -90,6 +94,16 @@ pub struct Trip {
     pub arrival_s: f64,
 }
 
+/// A point of a trip and when the robot is there; between two, it drives the straight
+/// segment at constant speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Waypoint {
+    /// Where (m).
+    pub p: Point2,
+    /// When (s).
+    pub t_s: f64,
+}
+
 /// Why a query could not be searched.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum QueryError {
@@ -115,6 +129,10 @@ struct Move {
 pub struct Search {
     /// Best length found to each state (f32: the lattice's lengths need no more).
     best: Vec<f32>,
+    /// The state each state was best reached from.
+    parent: Vec<u32>,
+    /// The last trip found, start first.
+    route: Vec<Waypoint>,
     /// (f, deeper first, state): among equal estimates the longer way done is taken first.
     heap: BinaryHeap<Reverse<(u32, u32, u32)>>,
     moves: Vec<Move>,
@@ -123,6 +141,12 @@ pub struct Search {
 }
 
 impl Search {
+    /// The waypoints of the trip the last [`Search::shortest_trip`] found (empty when it
+    /// found none): the lattice start at 0 s, then the end of every move, waits included.
+    pub fn route(&self) -> &[Waypoint] {
+        &self.route
+    }
+
     /// The shortest contact-free trip of `q` on `lattice`; `Ok(None)`: none arrives in time.
     pub fn shortest_trip(
         &mut self,
@@ -142,6 +166,9 @@ impl Search {
         self.moves = moves(h, step, lattice.max_periods);
         self.best.clear();
         self.best.resize(states as usize, f32::INFINITY);
+        self.parent.clear();
+        self.parent.resize(states as usize, u32::MAX);
+        self.route.clear();
         self.heap.clear();
         self.expanded = 0;
 
@@ -177,6 +204,23 @@ impl Search {
             let (i, j) = ((c % n as usize) as i32, (c / n as usize) as i32);
             let p = at(i, j);
             if p.dist(q.goal) <= q.goal_tolerance {
+                let mut at_state = s;
+                loop {
+                    let (t, c) = (
+                        at_state as usize / (n * n) as usize,
+                        at_state as usize % (n * n) as usize,
+                    );
+                    let (i, j) = ((c % n as usize) as i32, (c / n as usize) as i32);
+                    self.route.push(Waypoint {
+                        p: at(i, j),
+                        t_s: t as f64 * q.period_s,
+                    });
+                    match self.parent[at_state as usize] {
+                        u32::MAX => break,
+                        from => at_state = from,
+                    }
+                }
+                self.route.reverse();
                 return Ok(Some(Trip {
                     length: f64::from(g),
                     arrival_s: t as f64 * q.period_s,
@@ -210,11 +254,98 @@ impl Search {
                     continue;
                 }
                 self.best[s2 as usize] = g2;
+                self.parent[s2 as usize] = s;
                 self.heap.push(Reverse((key(f2), deeper(g2), s2)));
             }
         }
         Ok(None)
     }
+}
+
+/// Trial `k` of a dynamic scenario as the study's closed loop meets it: the obstacle field
+/// of seed `k` frame by frame, and the trial's start and goal.
+#[derive(Debug, Clone)]
+pub struct TrialWorld {
+    /// The obstacles during each period ([`Query::frames`]).
+    pub frames: Vec<Vec<Disc>>,
+    /// The field's period (s).
+    pub period_s: f64,
+    /// The trial's start.
+    pub start: Point2,
+    /// The trial's goal.
+    pub goal: Point2,
+    /// The scenario's square field.
+    pub bounds: [f64; 2],
+}
+
+impl TrialWorld {
+    /// Trial `k` of `scn` over `time_limit_s`, its start and goal drawn with the study's
+    /// `endpoint_clearance` (SPEC §1); an error names a scenario without `[dynamics]` or a
+    /// field the feed rejects.
+    pub fn new(
+        scn: &Scenario,
+        k: u64,
+        endpoint_clearance: f64,
+        time_limit_s: f64,
+    ) -> Result<Self, String> {
+        let d = scn
+            .dynamics
+            .ok_or_else(|| format!("{}: no [dynamics]: not a dynamic scenario", scn.name))?;
+        let dynamics = Dynamics {
+            period_s: d.period_s,
+            radius: d.radius,
+            max_step: d.max_step,
+        };
+        let mut field = ObstacleField::new(&scn.obstacles, dynamics, k)
+            .map_err(|e| format!("{}: {e}", scn.name))?;
+        let periods = (time_limit_s / d.period_s).ceil().max(0.0) as usize;
+        let (start, goal) = scn.trial_endpoints(k, endpoint_clearance);
+        Ok(Self {
+            frames: frames(&mut field, periods),
+            period_s: d.period_s,
+            start,
+            goal,
+            bounds: [scn.lb, scn.ub],
+        })
+    }
+
+    /// The question of the shortest trip here for a robot of top speed `v_max` that arrives
+    /// within `goal_tolerance`, keeps `clearance` and ends by `time_limit_s`, searched up to
+    /// `max_factor` times the straight distance.
+    pub fn query(
+        &self,
+        v_max: f64,
+        goal_tolerance: f64,
+        clearance: f64,
+        time_limit_s: f64,
+        max_factor: f64,
+    ) -> Query<'_> {
+        Query {
+            frames: &self.frames,
+            period_s: self.period_s,
+            v_max,
+            start: self.start,
+            goal: self.goal,
+            goal_tolerance,
+            clearance,
+            bounds: self.bounds,
+            time_limit_s,
+            max_length: max_factor * self.start.dist(self.goal),
+        }
+    }
+}
+
+/// The obstacles of `field` during each of its next `periods + 1` periods, as the study's
+/// closed loop meets them: frame 0 as the field is now, then one step a period.
+fn frames(field: &mut ObstacleField, periods: usize) -> Vec<Vec<Disc>> {
+    let mut out = Vec::with_capacity(periods + 1);
+    for k in 0..=periods {
+        if k > 0 {
+            field.step();
+        }
+        out.push(field.current().to_vec());
+    }
+    out
 }
 
 /// The parameters in range.
