@@ -23,8 +23,9 @@
 //! (the DWMR turns in place, which costs time but no length); it knows the future and plans
 //! no latency. Against that, its positions are lattice points at the period boundaries and
 //! its directions those of lattice vectors up to `max_periods · v_max · period` long (with
-//! `h` = 5 cm and three periods, a straight line at the worst angle is about 0.3 % longer;
-//! the start and goal are snapped to the lattice, up to `h / √2` each).
+//! `h` = 5 cm and three periods, 72 directions: a straight line at the worst angle is 0.49 %
+//! longer); the start is snapped to the nearest lattice point and the trip ends on a lattice
+//! point within the goal tolerance (each up to `h / √2` from where a robot could be).
 //!
 //! Pure: no clock, no IPC; the buffers are allocated once per [`Search`] and reused.
 
@@ -33,7 +34,8 @@ use std::collections::BinaryHeap;
 
 use ipc_types::scenario::Scenario;
 use ipc_types::{Disc, Point2};
-use obstacle_feed::{Dynamics, ObstacleField};
+use obstacle_feed::ObstacleField;
+use planner::path::segment_distance;
 
 use crate::trial::TrialDraw;
 
@@ -181,7 +183,13 @@ impl Search {
             |i: i32, j: i32| Point2::new(q.bounds[0] + h * i as f64, q.bounds[0] + h * j as f64);
         let frame = |t: usize| &q.frames[t.min(q.frames.len() - 1)][..];
         let to_go = |p: Point2| (p.dist(q.goal) - q.goal_tolerance).max(0.0);
-        let index = |i: i32, j: i32, t: usize| (t * (n * n) as usize + (j * n + i) as usize) as u32;
+        let layer = (n * n) as usize;
+        let index = |i: i32, j: i32, t: usize| (t * layer + (j * n + i) as usize) as u32;
+        // A state's lattice point and period.
+        let decode = |s: u32| {
+            let (t, c) = (s as usize / layer, s as usize % layer);
+            ((c % n as usize) as i32, (c / n as usize) as i32, t)
+        };
 
         let (si, sj) = cell(q.start);
         if !point_clear(at(si, sj), frame(0), q.clearance) {
@@ -199,18 +207,12 @@ impl Search {
                 // A shorter way to the state was found after this entry.
                 continue;
             }
-            let t = s as usize / (n * n) as usize;
-            let c = s as usize % (n * n) as usize;
-            let (i, j) = ((c % n as usize) as i32, (c / n as usize) as i32);
+            let (i, j, t) = decode(s);
             let p = at(i, j);
             if p.dist(q.goal) <= q.goal_tolerance {
                 let mut at_state = s;
                 loop {
-                    let (t, c) = (
-                        at_state as usize / (n * n) as usize,
-                        at_state as usize % (n * n) as usize,
-                    );
-                    let (i, j) = ((c % n as usize) as i32, (c / n as usize) as i32);
+                    let (i, j, t) = decode(at_state);
                     self.route.push(Waypoint {
                         p: at(i, j),
                         t_s: t as f64 * q.period_s,
@@ -235,12 +237,12 @@ impl Search {
                 }
                 let p2 = at(i2, j2);
                 // Not reachable in time from there at top speed.
-                let left = (periods - t2) as f64 * step;
-                if to_go(p2) > left + 1e-9 {
+                let rest = to_go(p2);
+                if rest > (periods - t2) as f64 * step + 1e-9 {
                     continue;
                 }
                 let g2 = g + m.length as f32;
-                let f2 = f64::from(g2) + to_go(p2);
+                let f2 = f64::from(g2) + rest;
                 let s2 = index(i2, j2, t2);
                 if f2 > q.max_length || g2 >= self.best[s2 as usize] {
                     continue;
@@ -291,13 +293,8 @@ impl TrialWorld {
         let d = scn
             .dynamics
             .ok_or_else(|| format!("{}: no [dynamics]: not a dynamic scenario", scn.name))?;
-        let dynamics = Dynamics {
-            period_s: d.period_s,
-            radius: d.radius,
-            max_step: d.max_step,
-        };
-        let mut field = ObstacleField::new(&scn.obstacles, dynamics, k)
-            .map_err(|e| format!("{}: {e}", scn.name))?;
+        let mut field =
+            ObstacleField::new(&scn.obstacles, d, k).map_err(|e| format!("{}: {e}", scn.name))?;
         let periods = (time_limit_s / d.period_s).ceil().max(0.0) as usize;
         let (start, goal) = scn.trial_endpoints(k, endpoint_clearance);
         Ok(Self {
@@ -425,19 +422,9 @@ fn point_clear(p: Point2, discs: &[Disc], clearance: f64) -> bool {
 
 /// Every point of the segment `a`–`b` keeps `clearance` from every edge of `discs`.
 fn segment_clear(a: Point2, b: Point2, discs: &[Disc], clearance: f64) -> bool {
-    let (ux, uy) = (b.x - a.x, b.y - a.y);
-    let uu = ux * ux + uy * uy;
-    discs.iter().all(|d| {
-        let reach = d.r + clearance;
-        let (wx, wy) = (d.x - a.x, d.y - a.y);
-        let s = if uu > 0.0 {
-            ((wx * ux + wy * uy) / uu).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let (ex, ey) = (wx - s * ux, wy - s * uy);
-        ex * ex + ey * ey >= reach * reach
-    })
+    discs
+        .iter()
+        .all(|d| segment_distance(a, b, d.centre()) >= d.r + clearance)
 }
 
 #[cfg(test)]
