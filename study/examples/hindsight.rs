@@ -16,7 +16,9 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use clap::Parser;
+use ipc_types::ranges::Range;
 use ipc_types::scenario::Scenario;
+use node_runtime::ranges::{Flag, int, real, tools as range};
 use robot_sim::SimParams;
 use study::hindsight::{Lattice, Search, TrialWorld, Trip};
 use study::montecarlo::DynamicParams;
@@ -28,37 +30,65 @@ struct Args {
     #[arg(default_value = "scenarios/paper-dynamic.toml")]
     scenario: PathBuf,
     /// The first trial.
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=999_999))]
+    #[arg(long, default_value_t = 0, value_parser = int::<u32>(&range::FIRST_TRIAL))]
     first_trial: u32,
     /// How many trials.
-    #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    #[arg(long, default_value_t = 50, value_parser = int::<u32>(&TRIALS))]
     trials: u32,
     /// The robot's centre keeps this from every obstacle's edge (m), in [0, 2]: 0.3 is the
     /// study's clearance, 0.2 its robot radius (contact only).
-    #[arg(long, default_value_t = 0.3, value_parser = unit("the clearance", 0.0, 2.0), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.3, value_parser = real(&CLEARANCE), allow_hyphen_values = true)]
     clearance: f64,
     /// Lattice spacing (m), in [0.01, 0.5].
-    #[arg(long, default_value_t = 0.05, value_parser = unit("the spacing", 0.01, 0.5), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.05, value_parser = real(&SPACING), allow_hyphen_values = true)]
     h: f64,
     /// The longest move (periods), 1 to 8.
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=8))]
+    #[arg(long, default_value_t = 3, value_parser = int::<u8>(&MAX_PERIODS))]
     max_periods: u8,
     /// Trips longer than this many times the straight distance are not searched, in [1, 10].
-    #[arg(long, default_value_t = 2.0, value_parser = unit("the factor", 1.0, 10.0), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 2.0, value_parser = real(&MAX_FACTOR), allow_hyphen_values = true)]
     max_factor: f64,
     /// Trials searched at once, 1 to 64 (each holds a lattice of about 200 MB).
-    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=64))]
+    #[arg(long, default_value_t = 2, value_parser = int::<u8>(&JOBS))]
     jobs: u8,
 }
 
-/// A parser of a number in `[lo, hi]`.
-fn unit(what: &'static str, lo: f64, hi: f64) -> impl Fn(&str) -> Result<f64, String> + Clone {
-    move |s: &str| match s.parse::<f64>() {
-        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
-        Ok(v) => Err(format!("{what} {v} is outside [{lo}, {hi}]")),
-        Err(e) => Err(format!("{what}: not a number: {e}")),
+/// A flag of this example in the project's range table format (`node_runtime::ranges`).
+const fn flag(range: Range) -> Flag {
+    Flag {
+        range,
+        bins: &["hindsight"],
     }
 }
+const TRIALS: Flag =
+    flag(Range::real("--trials", "trials", 1.0, 10_000.0, "trials searched").integer());
+const CLEARANCE: Flag = flag(Range::real(
+    "--clearance",
+    "m",
+    0.0,
+    2.0,
+    "kept from every edge",
+));
+const SPACING: Flag = flag(Range::real("--h", "m", 0.01, 0.5, "the lattice spacing"));
+const MAX_PERIODS: Flag =
+    flag(Range::real("--max-periods", "periods", 1.0, 8.0, "the longest move").integer());
+const MAX_FACTOR: Flag = flag(Range::real(
+    "--max-factor",
+    "1",
+    1.0,
+    10.0,
+    "the longest trip searched, in straight distances",
+));
+const JOBS: Flag = flag(
+    Range::real(
+        "--jobs",
+        "threads",
+        1.0,
+        64.0,
+        "each holds a lattice of about 200 MB",
+    )
+    .integer(),
+);
 
 fn main() -> ExitCode {
     let args = Args::parse();

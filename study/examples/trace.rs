@@ -21,6 +21,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Parser;
+use ipc_types::ranges::Range;
+use node_runtime::ranges::{Flag, int, real, tools as range};
 
 use ipc_types::scenario::Scenario;
 use ipc_types::{path_reason_name, path_status_name};
@@ -41,10 +43,10 @@ struct Args {
     #[arg(default_value = "scenarios/paper-dynamic.toml")]
     scenario: PathBuf,
     /// The trial (the study's start/goal draw and seed k).
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=999_999))]
+    #[arg(long, default_value_t = 0, value_parser = int::<u32>(&TRIAL))]
     trial: u32,
     /// Stop after this much simulated time (s), in (0, 3600]; the study's trials end at 60 s.
-    #[arg(long, default_value_t = 60.0, value_parser = max_s, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 60.0, value_parser = real(&MAX_S), allow_hyphen_values = true)]
     max_s: f64,
     /// The safety profile of the planner and the robot.
     #[command(flatten)]
@@ -54,14 +56,19 @@ struct Args {
     csv: bool,
 }
 
-/// `--max-s`: a finite time in (0, 3600] s.
-fn max_s(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v > 0.0 && v <= 3600.0 => Ok(v),
-        Ok(v) => Err(format!("{v} s is outside (0, 3600]")),
-        Err(e) => Err(format!("not a number: {e}")),
-    }
-}
+/// `--trial`: the montecarlo `--first-trial` range.
+const TRIAL: Flag = Flag {
+    range: Range {
+        input: "--trial",
+        ..range::FIRST_TRIAL.range
+    },
+    bins: &["trace"],
+};
+/// `--max-s`: (0, 3600] s.
+const MAX_S: Flag = Flag {
+    range: Range::real("--max-s", "s", 0.0, 3600.0, "simulated time").open_lo(),
+    bins: &["trace"],
+};
 
 fn main() -> ExitCode {
     let args = Args::parse();
