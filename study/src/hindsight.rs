@@ -539,6 +539,25 @@ mod tests {
     }
 
     #[test]
+    fn the_default_moves_cover_72_directions_with_a_worst_angle_below_half_a_percent() {
+        let l = Lattice::default();
+        let mut angles: Vec<f64> = moves(l.h, 0.5 * 0.2, l.max_periods)
+            .iter()
+            .filter(|m| m.length > 0.0)
+            .map(|m| f64::from(m.dy).atan2(f64::from(m.dx)))
+            .collect();
+        angles.sort_by(f64::total_cmp);
+        angles.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        assert_eq!(angles.len(), 72);
+        let gaps = angles.windows(2).map(|w| w[1] - w[0]);
+        let wrap = angles[0] + std::f64::consts::TAU - angles[angles.len() - 1];
+        let widest = gaps.fold(wrap, f64::max);
+        // A straight line between two neighbouring directions costs 1 / cos(gap / 2) at worst.
+        let worst = 1.0 / (widest / 2.0).cos() - 1.0;
+        assert!(worst > 0.0048 && worst < 0.005, "{worst}");
+    }
+
+    #[test]
     fn bad_parameters_are_named() {
         let frames = vec![vec![]];
         let mut q = query(&frames, Point2::new(0.0, 0.0), Point2::new(1.0, 0.0));
