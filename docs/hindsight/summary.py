@@ -60,6 +60,14 @@ if ref:
         f"(trial: goal covered s of 60): "
         + ", ".join(f"{k}: {float(ref[k]['goal_covered_s']):.1f}" for k in missed)
     )
+    reached = [k for k in both if ref[k]["reached"] == "true"]
+    if reached:
+        least = min(reached, key=lambda k: float(ref[k]["length"]) / length("0.3", k))
+        print(
+            f"refined, the least excess over foresight of a reached trial: "
+            f"{100 * (float(ref[least]['length']) / length('0.3', least) - 1):+.2f} % (trial {least}; "
+            "below 0: the lattice's cost)"
+        )
     worst = sorted(both, key=lambda k: length("0.3", k) - float(ref[k]["length"]))[:5]
     print("refined, the five largest excesses over foresight (trial: driven / foresight m, reached):")
     for k in worst:
