@@ -14,7 +14,7 @@
 //! the path the robot followed (OK, standoff, evasion), so the length says where it went.
 
 use ipc_types::{PATH_EVADE, PATH_OK, PATH_STANDOFF, Point2, Pose2};
-use obstacle_feed::{Dynamics, ObstacleField};
+use obstacle_feed::ObstacleField;
 use planner::PlanError;
 use planner::plan::Planner;
 use planner::replan::Replanner;
@@ -57,11 +57,7 @@ pub fn closed_loop(
 ) -> Result<(ClosedLoop, Point2, Point2), DynamicError> {
     let scn = setup.scenario;
     let setup_err = |e: &dyn std::fmt::Display| DynamicError::Setup(e.to_string());
-    let dynamics = scn.dynamics.map(|d| Dynamics {
-        period_s: d.period_s,
-        radius: d.radius,
-        max_step: d.max_step,
-    });
+    let dynamics = scn.dynamics;
     let field =
         ObstacleField::new(&scn.obstacles, dynamics, k as u64).map_err(|e| setup_err(&e))?;
     let period_s = params
