@@ -23,15 +23,16 @@ const STILL: (f64, f64) = (0.02, 0.1);
 const STANDOFF_HYSTERESIS: f64 = 0.2;
 
 /// True when the robot does not move along a path: stopped for any reason, waiting, at its
-/// goal, or simply still.
-pub fn standing(s: &RobotState) -> bool {
+/// goal, or simply still — with `turning`, also when it only turns in place.
+pub fn standing(s: &RobotState, turning: bool) -> bool {
     let stopped = ROBOT_REACHED
         | ROBOT_WAITING
         | ROBOT_SAFETY_STOP
         | ROBOT_STOPPED_STALE
         | ROBOT_STOPPED_UNSAFE
         | ROBOT_STOPPED_NO_PATH;
-    s.status & stopped != 0 || (s.v_mps.abs() < STILL.0 && s.omega_radps.abs() < STILL.1)
+    s.status & stopped != 0
+        || (s.v_mps.abs() < STILL.0 && (turning || s.omega_radps.abs() < STILL.1))
 }
 
 impl Replanner {
@@ -46,11 +47,9 @@ impl Replanner {
         // An evasion goes on while the robot follows it and the threat lasts: planned back to
         // its goal at the first snapshot on which it moves, a robot beside its goal would
         // step aside and back in turn and never get out of a directed obstacle's way.
-        if self
-            .state
-            .as_ref()
-            .is_some_and(|s| standing(s) || self.evading(s) || self.closing(s))
-            && let Some(to) = self.evasion_target()
+        if self.state.as_ref().is_some_and(|s| {
+            standing(s, self.cfg.turning_stands) || self.evading(s) || self.closing(s)
+        }) && let Some(to) = self.evasion_target()
         {
             self.last_evasion = Some(to);
             return Ok(Intent::Evade { to });

@@ -493,6 +493,44 @@ fn a_directed_obstacle_makes_the_robot_at_its_goal_step_aside_four_seconds_ahead
 }
 
 #[test]
+fn a_robot_turning_in_place_evades_only_when_turning_stands() {
+    // The robot at (0, 2) turns in place (no speed, 1 rad/s); an obstacle's edge is 0.5 m
+    // away on its +x side, close enough for its bound to reach it within the evasion horizon.
+    let close = [Disc::new(1.5, 2.0, 1.0)];
+    let turning = RobotState {
+        omega_radps: 1.0,
+        ..state(1, 0.0, 2.0, 0, 0)
+    };
+    let intent = |turning_stands: bool| {
+        let mut sut = replanner().with_config(ReplanConfig {
+            turning_stands,
+            ..ReplanConfig::default()
+        });
+        sut.accept_snapshot(&moving(0, &close, 0.5), NOW).unwrap();
+        sut.accept_state(&turning, NOW).unwrap();
+        sut.plan().unwrap().intent
+    };
+    let Intent::Evade { to } = intent(true) else {
+        panic!("a robot turning in place stands for the evasion rule");
+    };
+    assert!(to.x < 0.0, "away from the obstacle: {to:?}");
+    // By default the turn rate makes it a moving robot, left to the planner's path.
+    assert!(!matches!(intent(false), Intent::Evade { .. }));
+    // A robot that drives is not standing either way.
+    let driving = RobotState {
+        v_mps: 0.5,
+        ..turning
+    };
+    let mut sut = replanner().with_config(ReplanConfig {
+        turning_stands: true,
+        ..ReplanConfig::default()
+    });
+    sut.accept_snapshot(&moving(0, &close, 0.5), NOW).unwrap();
+    sut.accept_state(&driving, NOW).unwrap();
+    assert!(!matches!(sut.plan().unwrap().intent, Intent::Evade { .. }));
+}
+
+#[test]
 fn a_moving_robot_on_a_collision_course_evades_only_with_the_closing_horizon() {
     // The robot drives +x at 0.5 m/s from (0, 2); a disc of radius 0.5 has its edge 0.5 m
     // ahead, within the clearance and the 0.3 m its bound covers over the evasion horizon.
