@@ -391,6 +391,7 @@ pub const UNRANGED: &[(&str, &str)] = &[
     ("--prediction", "bound or velocity"),
     ("--profile", "cautious or lean"),
     ("--lean", "a switch"),
+    ("--turning-stands", "a switch"),
     ("--json", "a switch"),
     ("--help", "a switch"),
     ("--version", "a switch"),
