@@ -391,7 +391,6 @@ pub const UNRANGED: &[(&str, &str)] = &[
     ("--prediction", "bound or velocity"),
     ("--profile", "cautious or lean"),
     ("--lean", "a switch"),
-    ("--turning-stands", "a switch"),
     ("--json", "a switch"),
     ("--help", "a switch"),
     ("--version", "a switch"),

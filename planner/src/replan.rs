@@ -79,12 +79,6 @@ pub struct ReplanConfig {
     /// [`target::on_collision_course`]) evades too; 0 (the default): only a standing robot
     /// evades.
     pub closing_s: f64,
-    /// A robot that turns in place (no speed, any turn rate) stands still for the evasion
-    /// rule, as it does for an obstacle: its disc does not move. false (the default): only
-    /// a robot that also turns slower than 0.1 rad/s stands. A route that flips from cycle
-    /// to cycle can keep a robot turning in place for seconds, and without this it never
-    /// evades there (dyn-fast trial 1155, docs/large-sample/README.md).
-    pub turning_stands: bool,
     /// The robot's cruise speed and turn rate (evasion arrival times).
     pub agility: Agility,
     /// A standoff point keeps this much more than the clearance and the evasion reach
@@ -117,7 +111,6 @@ impl Default for ReplanConfig {
             timed_weight: 1.0,
             evade_horizon_s: 0.6,
             closing_s: 0.0,
-            turning_stands: false,
             agility: Agility { v: 0.5, w: 3.0 },
             standoff_margin: 0.1,
             motion_periods: 1.5,

@@ -5,9 +5,9 @@
 //! ```
 //! (`SCENARIO` defaults to `scenarios/paper-dynamic.toml`, `--trial` to 0, `--max-s` to the
 //! study's 60 s; `--help` lists the ranges.)
-//! Prints one line per planning cycle (time, robot position, speed, distance driven and
+//! Prints one line per planning cycle (time, robot position, speed, turn rate, distance driven and
 //! status bits, path status, reason, the path's length and end point, clearance, and the
-//! robot's speed and bits on the state the cycle was planned from) and every contact, for
+//! robot's speed, turn rate and bits on the state the cycle was planned from) and every contact, for
 //! finding out why a trial of the Monte Carlo study ended as it did. `--csv` prints the same
 //! cycles as CSV rows under a header, at the same precision (for scripts such as
 //! `docs/dynamic-tuning/evasions.sh`), and the contacts and the end on stderr. It runs the study's own
@@ -137,6 +137,8 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
                 format!("{:+.3}", m.min_clearance_m),
                 f2(before.v_mps),
                 before.status.to_string(),
+                f2(s.omega_radps),
+                f2(before.omega_radps),
             ];
             if csv {
                 writeln!(out, "{}", cells.join(","))?;
@@ -159,7 +161,7 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     Ok(side_line(&mut out, csv, &end)?)
 }
 
-const CSV_HEADER: &str = "t_s,x_m,y_m,v_mps,driven_m,bits,status,reason,length_m,end_x_m,end_y_m,clearance_m,v_before_mps,bits_before";
+const CSV_HEADER: &str = "t_s,x_m,y_m,v_mps,driven_m,bits,status,reason,length_m,end_x_m,end_y_m,clearance_m,v_before_mps,bits_before,omega_radps,omega_before_radps";
 
 /// A line that is not a cycle (a contact, the end): on stdout in the text format, on stderr
 /// beside the CSV rows.
@@ -172,7 +174,7 @@ fn side_line(out: &mut impl Write, csv: bool, line: &str) -> io::Result<()> {
 }
 
 /// One cycle's cells in the text format.
-fn text_line(cells: [String; 14]) -> String {
+fn text_line(cells: [String; 16]) -> String {
     let [
         t,
         x,
@@ -188,10 +190,12 @@ fn text_line(cells: [String; 14]) -> String {
         clear,
         vb,
         bb,
+        w,
+        wb,
     ] = cells;
     format!(
-        "{t:>6} s  at ({x:>6}, {y:>6}) v {v:>5} driven {driven:>6} m  bits {bits:>3}  path \
+        "{t:>6} s  at ({x:>6}, {y:>6}) v {v:>5} w {w:>5} driven {driven:>6} m  bits {bits:>3}  path \
          {status:8} {reason:15} {len:>5} m to ({ex:>5}, {ey:>5}) clear {clear}  (before: v \
-         {vb:>5} bits {bb})"
+         {vb:>5} w {wb:>5} bits {bb})"
     )
 }

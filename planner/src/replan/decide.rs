@@ -16,23 +16,25 @@ use crate::plan::World;
 const STANDOFF_GRID: f64 = 0.15;
 /// Standoff points confirmed by the exact solver before giving up.
 const STANDOFF_TRIES: usize = 8;
-/// A robot slower than this (m/s) and turning slower than this (rad/s) stands still.
-const STILL: (f64, f64) = (0.02, 0.1);
+/// A robot slower than this (m/s) stands still, whatever its turn rate: turning in place
+/// does not move its disc out of an obstacle's way.
+const STILL: f64 = 0.02;
 /// The last standoff point is kept while it is at most this much farther from the goal
 /// than the best one (m), so the robot does not chase every step of the obstacle.
 const STANDOFF_HYSTERESIS: f64 = 0.2;
 
 /// True when the robot does not move along a path: stopped for any reason, waiting, at its
-/// goal, or simply still — with `turning`, also when it only turns in place.
-pub fn standing(s: &RobotState, turning: bool) -> bool {
+/// goal, or simply still, turning in place included. A route that flips from cycle to cycle
+/// can keep a robot turning in place for seconds; counted as moving, it never evaded there
+/// (dyn-fast trials 1155 and 1440, docs/large-sample/README.md).
+pub fn standing(s: &RobotState) -> bool {
     let stopped = ROBOT_REACHED
         | ROBOT_WAITING
         | ROBOT_SAFETY_STOP
         | ROBOT_STOPPED_STALE
         | ROBOT_STOPPED_UNSAFE
         | ROBOT_STOPPED_NO_PATH;
-    s.status & stopped != 0
-        || (s.v_mps.abs() < STILL.0 && (turning || s.omega_radps.abs() < STILL.1))
+    s.status & stopped != 0 || s.v_mps.abs() < STILL
 }
 
 impl Replanner {
@@ -47,9 +49,11 @@ impl Replanner {
         // An evasion goes on while the robot follows it and the threat lasts: planned back to
         // its goal at the first snapshot on which it moves, a robot beside its goal would
         // step aside and back in turn and never get out of a directed obstacle's way.
-        if self.state.as_ref().is_some_and(|s| {
-            standing(s, self.cfg.turning_stands) || self.evading(s) || self.closing(s)
-        }) && let Some(to) = self.evasion_target()
+        if self
+            .state
+            .as_ref()
+            .is_some_and(|s| standing(s) || self.evading(s) || self.closing(s))
+            && let Some(to) = self.evasion_target()
         {
             self.last_evasion = Some(to);
             return Ok(Intent::Evade { to });

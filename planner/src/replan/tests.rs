@@ -493,7 +493,7 @@ fn a_directed_obstacle_makes_the_robot_at_its_goal_step_aside_four_seconds_ahead
 }
 
 #[test]
-fn a_robot_turning_in_place_evades_only_when_turning_stands() {
+fn a_robot_turning_in_place_stands_for_the_evasion_rule() {
     // The robot at (0, 2) turns in place (no speed, 1 rad/s); an obstacle's edge is 0.5 m
     // away on its +x side, close enough for its bound to reach it within the evasion horizon.
     let close = [Disc::new(1.5, 2.0, 1.0)];
@@ -501,33 +501,22 @@ fn a_robot_turning_in_place_evades_only_when_turning_stands() {
         omega_radps: 1.0,
         ..state(1, 0.0, 2.0, 0, 0)
     };
-    let intent = |turning_stands: bool| {
-        let mut sut = replanner().with_config(ReplanConfig {
-            turning_stands,
-            ..ReplanConfig::default()
-        });
+    let intent = |s: &RobotState| {
+        let mut sut = replanner();
         sut.accept_snapshot(&moving(0, &close, 0.5), NOW).unwrap();
-        sut.accept_state(&turning, NOW).unwrap();
+        sut.accept_state(s, NOW).unwrap();
         sut.plan().unwrap().intent
     };
-    let Intent::Evade { to } = intent(true) else {
+    let Intent::Evade { to } = intent(&turning) else {
         panic!("a robot turning in place stands for the evasion rule");
     };
     assert!(to.x < 0.0, "away from the obstacle: {to:?}");
-    // By default the turn rate makes it a moving robot, left to the planner's path.
-    assert!(!matches!(intent(false), Intent::Evade { .. }));
-    // A robot that drives is not standing either way.
+    // A robot that drives does not stand: its path is the planner's business.
     let driving = RobotState {
         v_mps: 0.5,
         ..turning
     };
-    let mut sut = replanner().with_config(ReplanConfig {
-        turning_stands: true,
-        ..ReplanConfig::default()
-    });
-    sut.accept_snapshot(&moving(0, &close, 0.5), NOW).unwrap();
-    sut.accept_state(&driving, NOW).unwrap();
-    assert!(!matches!(sut.plan().unwrap().intent, Intent::Evade { .. }));
+    assert!(!matches!(intent(&driving), Intent::Evade { .. }));
 }
 
 #[test]

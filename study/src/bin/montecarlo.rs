@@ -114,10 +114,6 @@ struct Args {
     /// 0].
     #[arg(long, value_parser = real(&range::CLOSING_S), allow_hyphen_values = true)]
     closing_s: Option<f64>,
-    /// Dynamic: a robot turning in place stands still for the evasion rule, so it evades
-    /// when threatened (off by default; docs/large-sample/README.md).
-    #[arg(long)]
-    turning_stands: bool,
     /// Dynamic: the daemon's early paths (evaluations, 0 = none) [default: the daemon's].
     #[arg(long, value_parser = int::<u64>(&range::EARLY_EVALS))]
     early_evals: Option<u64>,
@@ -250,7 +246,6 @@ fn dynamic_defaults(a: &Args) -> DynamicParams {
         replan: ReplanConfig {
             latency_s,
             closing_s: a.closing_s.unwrap_or(r.closing_s),
-            turning_stands: a.turning_stands || r.turning_stands,
             horizon_s: a.horizon_s.unwrap_or(r.horizon_s),
             motion_periods: a.motion_periods.unwrap_or(r.motion_periods),
             evade_horizon_s: a.evade_horizon_s.unwrap_or(r.evade_horizon_s),

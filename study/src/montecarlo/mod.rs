@@ -110,7 +110,6 @@ fn run_json(study: &Study, wall_s: Option<f64>) -> serde_json::Value {
             "timed_weight": replan.timed_weight,
             "gap_left": replan.gap_left,
             "closing_s": replan.closing_s,
-            "turning_stands": replan.turning_stands,
             "detour_check": planner::plan::RefinedOptions::default()
                 .with_profile(d.profile)
                 .detour_check,

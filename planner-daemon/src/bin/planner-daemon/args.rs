@@ -75,10 +75,6 @@ pub struct Args {
     /// 0 to 10; 0: only a standing robot evades; docs/dynamic-tuning/README.md).
     #[arg(long, default_value_t = 0.0, value_parser = real(&ranges::CLOSING_S), allow_hyphen_values = true)]
     pub closing_s: f64,
-    /// A robot turning in place stands still for the evasion rule, so it evades when
-    /// threatened (off by default; docs/large-sample/README.md).
-    #[arg(long)]
-    pub turning_stands: bool,
 }
 
 fn parse_model(s: &str) -> Result<Model, String> {
@@ -105,7 +101,6 @@ impl Args {
             early_evals: self.early_evals,
             lookahead_s: self.lookahead_s,
             closing_s: self.closing_s,
-            turning_stands: self.turning_stands,
             ..ReplanConfig::default()
         };
         config.with_profile(self.profile.profile())
@@ -182,18 +177,6 @@ mod tests {
             assert_eq!(err.exit_code(), 2, "{case:?}");
             assert!(err.to_string().contains(case[0]), "{case:?}: {err}");
         }
-    }
-
-    #[test]
-    fn turning_stands_is_off_unless_asked_for() {
-        assert!(!parse(&[]).unwrap().replan_config().turning_stands);
-        assert_eq!(
-            parse(&["--turning-stands"]).unwrap().replan_config(),
-            ReplanConfig {
-                turning_stands: true,
-                ..ReplanConfig::default()
-            }
-        );
     }
 
     #[test]
