@@ -3,7 +3,7 @@
 # of scenarios/SCENARIO.toml, the refined planner, 10 000 evaluations per replan (so the
 # figures do not depend on the machine), for each setting named: cautious (the default
 # profile), lean (--profile lean), lean-closing (--profile lean --closing-s 0.3,
-# docs/dynamic-tuning/) and cautious-turning (the default with --turning-stands). Keeps each
+# docs/dynamic-tuning/). Keeps each
 # run's trials.csv and run.json under docs/large-sample/SCENARIO/NAME/, writes
 # docs/large-sample/SCENARIO/NAME/summary.txt (summary.py) and, when the directory holds two
 # settings or more, docs/large-sample/SCENARIO/comparison.txt (compare.py, against cautious
@@ -15,7 +15,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 if [ $# -lt 2 ]; then
-  echo "usage: docs/large-sample/run.sh SCENARIO N [cautious|lean|lean-closing|cautious-turning ...]" >&2
+  echo "usage: docs/large-sample/run.sh SCENARIO N [cautious|lean|lean-closing ...]" >&2
   exit 2
 fi
 scenario=$1
@@ -32,8 +32,7 @@ for p in "${names[@]}"; do
     cautious) flags=(--profile cautious) ;;
     lean) flags=(--profile lean) ;;
     lean-closing) flags=(--profile lean --closing-s 0.3) ;;
-    cautious-turning) flags=(--profile cautious --turning-stands) ;;
-    *) echo "run.sh: unknown setting '$p' (cautious, lean, lean-closing or cautious-turning)" >&2
+    *) echo "run.sh: unknown setting '$p' (cautious, lean or lean-closing)" >&2
       exit 2 ;;
   esac
   ./target/release/montecarlo --scenario "scenarios/$scenario.toml" --algorithms refined \
@@ -43,7 +42,7 @@ for p in "${names[@]}"; do
   python3 docs/large-sample/summary.py "$out/$p/trials.csv" refined | tee "$out/$p/summary.txt"
 done
 present=()
-for p in cautious lean lean-closing cautious-turning; do
+for p in cautious lean lean-closing; do
   [ -f "$out/$p/trials.csv" ] && present+=("$p")
 done
 if [ ${#present[@]} -gt 1 ]; then
