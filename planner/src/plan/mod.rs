@@ -102,6 +102,11 @@ pub struct Planner {
     handles: usize,
 }
 
+/// Under a time budget the collision-free fallback may run this long past the call's
+/// deadline, no longer ([`Shortfall::OutOfTime`]): a late path misses the snapshot it
+/// answers.
+const FALLBACK_GRACE: Duration = Duration::from_millis(1);
+
 /// Polish evaluations of a plan whose budget counts iterations.
 const ITERATION_BUDGET_POLISH_EVALS: u64 = 2_000;
 
@@ -296,24 +301,36 @@ impl Planner {
 
         let mut eval = report.evaluate(&z);
         let mut answer: Option<PathProblem> = None;
+        let mut out_of_time = false;
         if refined
             && self.cfg.refined.collision_free_fallback
             && !eval.collision_free
             && exact_length.is_some()
         {
             // The best-cost answer cuts an obstacle: the best collision-free candidate, then
-            // one built from the exact route.
+            // one built from the exact route; under a time budget, until the deadline and
+            // FALLBACK_GRACE past it (costing every candidate among 64 obstacles took 13-18
+            // ms past a 50 ms budget).
+            let grace = match call.left(evals) {
+                Budget::Time(d) => Some(Allowance::new(Budget::Time(d + FALLBACK_GRACE), clock)),
+                _ => None,
+            };
+            let mut more = || {
+                let go = grace.is_none_or(|g| !g.exhausted(0));
+                out_of_time |= !go;
+                go
+            };
             let candidates = std::iter::once(&outcome.best_x)
                 .chain(previous_best.iter())
                 .chain(seeds.agents.iter())
                 .chain(seeds.routes.iter());
-            let found = safe::best_free(&report, candidates)
-                .or_else(|| safe::best_free(&report, outcome.population.iter()));
+            let found = safe::best_free(&report, candidates, &mut more)
+                .or_else(|| safe::best_free(&report, outcome.population.iter(), &mut more));
             if let Some((zf, ef)) = found {
                 z = zf;
                 eval = ef;
-            } else if let Some((p, zf, ef)) =
-                self.construct(world, &inflated, params, f64::INFINITY)
+            } else if more()
+                && let Some((p, zf, ef)) = self.construct(world, &inflated, params, f64::INFINITY)
             {
                 z = zf;
                 eval = ef;
@@ -332,6 +349,7 @@ impl Planner {
             (true, _, _) => None,
             (false, None, _) => Some(Shortfall::NoPath),
             (false, Some(_), false) => Some(Shortfall::PaperVariant),
+            (false, Some(_), true) if out_of_time => Some(Shortfall::OutOfTime),
             (false, Some(_), true) => Some(Shortfall::NoFit),
         };
         let mut waypoints = Vec::with_capacity(self.cfg.path.samples);

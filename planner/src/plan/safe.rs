@@ -21,6 +21,9 @@ use super::World;
 pub const FALLBACK_MARGINS: [f64; 5] = [0.01, 0.03, 0.08, 0.2, 0.4];
 /// Largest number of handling points the constructive fallback fits.
 pub const FALLBACK_MAX_HANDLES: usize = 24;
+/// Candidates [`best_free`] costs before it asks whether to go on (the swarm's best and the
+/// previous best, when the fallback passes them first).
+pub const ALWAYS_CHECKED: usize = 2;
 /// A swarm answer longer than this many times the exact length (plus [`DETOUR_SLACK`]) is
 /// a detour worth checking against [`construct`] ([`super::RefinedOptions::detour_check`]).
 pub const DETOUR_RATIO: f64 = 1.1;
@@ -52,6 +55,9 @@ pub enum Shortfall {
     /// A straight segment (an evasion, or the last bit to a standoff point) that crosses an
     /// obstacle.
     Segment,
+    /// A path exists, but the time budget ran out before the fallback found a collision-free
+    /// candidate among those it had checked (it did not build one from the exact route).
+    OutOfTime,
 }
 
 impl Shortfall {
@@ -62,6 +68,7 @@ impl Shortfall {
             Shortfall::PaperVariant => "paper_variant",
             Shortfall::NoFit => "no_fit",
             Shortfall::Segment => "segment",
+            Shortfall::OutOfTime => "out_of_time",
         }
     }
 
@@ -80,6 +87,9 @@ impl Shortfall {
             Shortfall::Segment => {
                 "the straight segment to the evasion or standoff point crosses an obstacle"
             }
+            Shortfall::OutOfTime => {
+                "the time budget ran out before the fallback found a collision-free candidate"
+            }
         }
     }
 }
@@ -91,19 +101,29 @@ impl fmt::Display for Shortfall {
 }
 
 /// The cheapest collision-free candidate on `report`, with its evaluation: the candidates in
-/// the order of their cost (the fast kernel), the first whose polyline clears.
+/// the order of their cost (the fast kernel), the first whose polyline clears. Candidates
+/// are costed in the order given, then checked in the order of their cost, while `more()`
+/// says so (the first [`ALWAYS_CHECKED`] of each pass in any case): under a time budget the
+/// caller stops it at the deadline, since costing a whole population among 64 obstacles
+/// takes longer than the slack a budget leaves.
 pub fn best_free<'a>(
     report: &PathProblem,
     candidates: impl IntoIterator<Item = &'a Vec<f64>>,
+    mut more: impl FnMut() -> bool,
 ) -> Option<(Vec<f64>, PathEval)> {
     let mut ranked: Vec<(f64, &Vec<f64>)> = candidates
         .into_iter()
-        .map(|z| (report.cost(z), z))
+        .enumerate()
+        .take_while(|(i, _)| *i < ALWAYS_CHECKED || more())
+        .map(|(_, z)| (report.cost(z), z))
         .filter(|(c, _)| c.is_finite())
         .collect();
     ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
     ranked
         .into_iter()
+        .enumerate()
+        .take_while(|(i, _)| *i < ALWAYS_CHECKED || more())
+        .map(|(_, c)| c)
         .find(|(_, z)| report.collision_free(z))
         .map(|(_, z)| (z.clone(), report.evaluate(z)))
         .filter(|(_, e)| e.collision_free)
@@ -155,4 +175,42 @@ pub fn construct(
         n += if n < 8 { 1 } else { 4 };
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::PathParams;
+
+    #[test]
+    fn best_free_stops_costing_when_told_but_checks_the_first_candidates() {
+        // A disc across the straight line: the straight handles collide, a detour above
+        // clears it.
+        let discs = [Disc::new(0.0, 0.0, 1.0)];
+        let params = PathParams {
+            handles: 3,
+            ..PathParams::default()
+        };
+        let (s, g) = (Point2::new(-5.0, 0.0), Point2::new(5.0, 0.0));
+        let p = PathProblem::new(s, g, &discs, [-10.0, 10.0], params).unwrap();
+        let straight = p.straight_line();
+        let above = p.fit(&[s, Point2::new(0.0, 3.0), g]);
+        assert!(!p.collision_free(&straight) && p.collision_free(&above));
+        let asked = std::cell::Cell::new(0);
+        let stop = || {
+            asked.set(asked.get() + 1);
+            false
+        };
+        // Third in line: never costed once told to stop.
+        let late = [straight.clone(), straight.clone(), above.clone()];
+        assert_eq!(best_free(&p, &late, stop), None);
+        assert_eq!(asked.get(), 1, "asked once, after costing the first two");
+        // Within the first two: found although told to stop.
+        let early = [straight.clone(), above.clone(), straight];
+        assert_eq!(
+            best_free(&p, &early, || false).map(|(z, _)| z),
+            Some(above.clone())
+        );
+        assert_eq!(best_free(&p, &late, || true).map(|(z, _)| z), Some(above));
+    }
 }
