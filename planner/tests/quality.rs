@@ -1,9 +1,12 @@
 //! Issue 12: the refined planner never reports a colliding answer as collision-free, answers
 //! collision-free whenever the constructive fallback can, and chooses enough handling points
-//! for a world that three cannot pass.
+//! for a world that three cannot pass; under a time budget the fallback stops at the deadline
+//! (and `FALLBACK_GRACE` past it) and says so (`Shortfall::OutOfTime`).
+
+use std::time::Duration;
 
 use ipc_types::{Disc, Point2};
-use planner::optim::Budget;
+use planner::optim::{Allowance, Budget, Clock};
 use planner::path::{PathParams, min_clearance};
 use planner::plan::safe::construct;
 use planner::plan::{Handles, Planner, PlannerConfig, Shortfall, Variant, World};
@@ -23,14 +26,19 @@ fn config(handles: Handles, n: usize, warm_start: bool) -> PlannerConfig {
     }
 }
 
+/// From (-9, 0) to (9, 0) among `obstacles`.
+fn across(obstacles: &[Disc]) -> World<'_> {
+    World {
+        start: Point2::new(-9.0, 0.0),
+        goal: Point2::new(9.0, 0.0),
+        obstacles,
+    }
+}
+
 #[test]
 fn auto_handles_pass_a_slalom_that_three_cannot() {
     let discs = slalom();
-    let world = World {
-        start: Point2::new(-9.0, 0.0),
-        goal: Point2::new(9.0, 0.0),
-        obstacles: &discs,
-    };
+    let world = across(&discs);
     // Three handling points cannot follow the route: the constructive fit needs more.
     let (p, _, _) = construct(
         &mut planner::exact::ExactSolver::default(),
@@ -60,11 +68,7 @@ fn auto_handles_pass_a_slalom_that_three_cannot() {
 #[test]
 fn the_paper_variant_keeps_three_handles_under_auto() {
     let discs = slalom();
-    let world = World {
-        start: Point2::new(-9.0, 0.0),
-        goal: Point2::new(9.0, 0.0),
-        obstacles: &discs,
-    };
+    let world = across(&discs);
     let cfg = PlannerConfig {
         variant: Variant::Paper,
         ..config(Handles::Auto { max: 8 }, 3, false)
@@ -88,11 +92,7 @@ fn warm_start_survives_a_change_of_handles() {
     let mut planner = Planner::new(config(auto, 3, true), 4).unwrap();
     let mut chosen = Vec::new();
     for obstacles in [&few[..], &many[..], &few[..]] {
-        let world = World {
-            start: Point2::new(-9.0, 0.0),
-            goal: Point2::new(9.0, 0.0),
-            obstacles,
-        };
+        let world = across(obstacles);
         let plan = planner.plan(&world, Budget::Evaluations(6_000)).unwrap();
         assert!(plan.eval.collision_free, "{:?}", plan.eval);
         chosen.push(plan.handles());
@@ -163,4 +163,42 @@ proptest! {
             prop_assert_eq!(plan.shortfall, if clear { None } else { Some(Shortfall::NoPath) });
         }
     }
+}
+
+#[test]
+fn a_time_budget_past_its_deadline_stops_the_collision_free_fallback() {
+    // Three fixed handling points cannot pass the slalom; only the fallback's fit with more
+    // handling points clears it.
+    let discs = slalom();
+    let world = across(&discs);
+    let cfg = config(Handles::Fixed, 3, false);
+    let no_fallback = PlannerConfig {
+        refined: planner::RefinedOptions {
+            collision_free_fallback: false,
+            ..cfg.refined.clone()
+        },
+        ..cfg.clone()
+    };
+    let plan = |cfg: &PlannerConfig, call: Allowance| {
+        Planner::new(cfg.clone(), 1)
+            .unwrap()
+            .plan_within(&world, call)
+            .unwrap()
+    };
+    let evals = || Allowance::new(Budget::Evaluations(1_000), Clock::start());
+    let swarm = plan(&no_fallback, evals());
+    assert!(!swarm.eval.collision_free, "{:?}", swarm.eval);
+    let full = plan(&cfg, evals());
+    assert!(full.eval.collision_free, "{:?}", full.eval);
+    assert_eq!(full.shortfall, None);
+    // A clock started 5 ms ago and a 1 ms budget: the deadline and the fallback's 1 ms of
+    // grace have passed before the call, so the fallback must not run.
+    let clock = Clock::start();
+    std::thread::sleep(Duration::from_millis(5));
+    let late = plan(
+        &cfg,
+        Allowance::from_start(Budget::Time(Duration::from_millis(1)), clock),
+    );
+    assert!(!late.eval.collision_free, "{:?}", late.eval);
+    assert_eq!(late.shortfall, Some(Shortfall::OutOfTime));
 }
