@@ -44,7 +44,7 @@ def check_path(p: msg.PlannedPath, now: int) -> None:
     if (
         p.status > msg.PATH_EVADE
         or p.phase > msg.PATH_PHASE_EARLY
-        or p.reason > msg.PATH_REASON_THREATENED
+        or p.reason > msg.PATH_REASON_HELD
         or p.algorithm > msg.ALGORITHM_EXACT
     ):
         raise Rejected("unknown_code")

@@ -148,6 +148,7 @@ typedef struct {
 #define REPLAN_PATH_REASON_NOT_FOUND 4u
 #define REPLAN_PATH_REASON_STALE 5u
 #define REPLAN_PATH_REASON_THREATENED 6u
+#define REPLAN_PATH_REASON_HELD 7u /* status OK: out of time, the current path kept */
 #define REPLAN_ALGORITHM_NONE 0u
 #define REPLAN_ALGORITHM_HHO_AVOA 1u
 #define REPLAN_ALGORITHM_HHO 2u

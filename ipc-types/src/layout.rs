@@ -193,6 +193,7 @@ pub fn constants() -> Vec<(&'static str, Value)> {
         path::PATH_REASON_NOT_FOUND,
         path::PATH_REASON_STALE,
         path::PATH_REASON_THREATENED,
+        path::PATH_REASON_HELD,
         path::ALGORITHM_NONE,
         path::ALGORITHM_HHO_AVOA,
         path::ALGORITHM_HHO,

@@ -95,10 +95,14 @@ pub const PATH_REASON_NOT_FOUND: u32 = 4;
 pub const PATH_REASON_STALE: u32 = 5;
 /// An obstacle's predicted region will reach the robot (status EVADE).
 pub const PATH_REASON_THREATENED: u32 = 6;
+/// Status OK: the planner's time budget ran out before it found a collision-free path, and
+/// the current path, still collision-free on this snapshot from where the robot is, is
+/// published again (from the robot on).
+pub const PATH_REASON_HELD: u32 = 7;
 /// The largest known reason.
-const PATH_REASON_MAX: u32 = PATH_REASON_THREATENED;
+const PATH_REASON_MAX: u32 = PATH_REASON_HELD;
 
-const PATH_REASON_NAMES: [&str; 7] = [
+const PATH_REASON_NAMES: [&str; 8] = [
     "none",
     "goal_covered",
     "goal_walled_in",
@@ -106,6 +110,7 @@ const PATH_REASON_NAMES: [&str; 7] = [
     "not_found",
     "stale",
     "threatened",
+    "held",
 ];
 
 /// The snake_case name of a `PATH_REASON_*` code (`None` for an unknown code).

@@ -381,8 +381,8 @@ pub const MESSAGES: &[Range] = &[
     code(
         "PlannedPath.reason",
         "code",
-        crate::path::PATH_REASON_THREATENED,
-        "NONE … THREATENED",
+        crate::path::PATH_REASON_HELD,
+        "NONE … HELD",
     ),
     code(
         "PlannedPath.algorithm",

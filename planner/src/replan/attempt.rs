@@ -1,20 +1,22 @@
 //! One planning call of the replanner and the message it becomes: [`Replanner::plan`] (the
 //! final answer of a cycle), [`Replanner::plan_early`] (a quick safe path when a snapshot
-//! invalidates the current one) and [`Replanner::message`] (statuses by intent).
+//! invalidates the current one) and [`Replanner::message`] (statuses by intent). A final
+//! plan cut short by its time budget ([`Shortfall::OutOfTime`]) gives way to the current
+//! path when that is still collision-free (`PATH_REASON_HELD`).
 
 use std::time::Duration;
 
 use ipc_types::{
     ALGORITHM_EXACT, Disc, Header, PATH_EVADE, PATH_OK, PATH_PHASE_EARLY, PATH_PHASE_FINAL,
-    PATH_REASON_START_COVERED, PATH_REASON_THREATENED, PATH_STANDOFF, PATH_UNSAFE, PlannedPath,
-    Point2, path_is_followable,
+    PATH_REASON_HELD, PATH_REASON_START_COVERED, PATH_REASON_THREATENED, PATH_STANDOFF,
+    PATH_UNSAFE, PlannedPath, Point2, path_is_followable,
 };
 
 use super::publish::{self, Provenance, Timing};
 use super::target::segment_points;
 use super::{Replanner, Skip};
 use crate::optim::{Allowance, Budget, Clock};
-use crate::path::{PathEval, min_clearance, travel_duration};
+use crate::path::{PathEval, min_clearance, polyline_length, travel_duration};
 use crate::plan::{Plan, PlanError, Shortfall, World};
 
 /// Waypoints of an evasive segment.
@@ -54,6 +56,8 @@ pub struct Attempt {
     start: Point2,
     target: Point2,
     provenance: Provenance,
+    /// The current path kept ([`Replanner::held`]).
+    held: bool,
 }
 
 impl Attempt {
@@ -71,12 +75,20 @@ impl Attempt {
     pub fn target(&self) -> Point2 {
         self.target
     }
+
+    /// True when this is the current path kept because the planning call ran out of time
+    /// (`PATH_REASON_HELD`).
+    pub fn held(&self) -> bool {
+        self.held
+    }
 }
 
 impl Replanner {
     /// The cycle's final planning call on the last snapshot, or why there is none. A plan
     /// that cannot be followed (unsafe, no path) while an obstacle's region is about to
-    /// reach the robot gives way to an evasion: the robot must not stop in the way.
+    /// reach the robot gives way to an evasion: the robot must not stop in the way. Else a
+    /// plan that ran out of time gives way to the current path, when that is still
+    /// collision-free from where the robot is ([`Replanner::held`]).
     ///
     /// A time budget runs from the cycle's start (the snapshot's acceptance, else this call):
     /// the early path and the decision are spent from it, so the final path is published
@@ -94,15 +106,79 @@ impl Replanner {
         self.inner = self.guard.guarded(self.budget);
         let call = Allowance::from_start(self.inner, clock);
         let attempt = self.planner_attempt(intent, call, PATH_PHASE_FINAL);
+        Ok(self.settle(attempt, clock))
+    }
+
+    /// The final answer for the planner's `attempt` on the cycle's `clock`: `attempt` when
+    /// it can be followed; else an evasion when an obstacle's region is about to reach the
+    /// robot, else the current path held ([`Replanner::held`]), else `attempt`.
+    pub(super) fn settle(&mut self, attempt: Attempt, clock: Clock) -> Attempt {
         let status = self
             .message(&attempt, Header::default(), Duration::ZERO)
             .status;
-        if !path_is_followable(status)
-            && let Some(to) = self.evasion_target()
-        {
-            return Ok(self.segment_attempt(Intent::Evade { to }, to, clock));
+        if path_is_followable(status) {
+            return attempt;
         }
-        Ok(attempt)
+        if let Some(to) = self.evasion_target() {
+            return self.segment_attempt(Intent::Evade { to }, to, clock);
+        }
+        self.held(&attempt, clock).unwrap_or(attempt)
+    }
+
+    /// The current path from where the robot is, kept in place of `attempt`, a final plan
+    /// that ran out of time ([`Shortfall::OutOfTime`]) before it found a collision-free
+    /// path to the goal: when the last path published was followable, led to the goal (the
+    /// same goal message), and from the robot on (the robot, then the path from its nearest point)
+    /// passes the publish rules on this snapshot as `PATH_OK`. Its message says
+    /// `PATH_REASON_HELD`. A robot that stopped on the UNSAFE answer would stand where an
+    /// obstacle may come; the held path is as safe by the rules as a new plan.
+    fn held(&self, attempt: &Attempt, clock: Clock) -> Option<Attempt> {
+        let plan = attempt.result.as_ref().ok()?;
+        let last = self.last_path.as_ref()?;
+        if plan.shortfall != Some(Shortfall::OutOfTime)
+            || attempt.intent != Intent::Goal
+            || !path_is_followable(last.status)
+            || last.goal_seq != self.goal.seq
+            || last.points().last()?.dist(attempt.target) > SAME_TARGET
+        {
+            return None;
+        }
+        let start = self.pose().position();
+        let waypoints = self.path_ahead(last);
+        let plan = Plan {
+            evals: plan.evals,
+            iterations: plan.iterations,
+            ..self.polyline_plan(waypoints, plan.exact_length, clock)
+        };
+        let held = Attempt {
+            result: Ok(plan),
+            intent: attempt.intent,
+            phase: PATH_PHASE_FINAL,
+            start,
+            target: attempt.target,
+            provenance: self.provenance(),
+            held: true,
+        };
+        let msg = self.message(&held, Header::default(), Duration::ZERO);
+        (msg.reason == PATH_REASON_HELD).then_some(held)
+    }
+
+    /// The robot's position, then `last`'s points from the one nearest the robot on (past
+    /// it, when the robot is on it).
+    fn path_ahead(&self, last: &PlannedPath) -> Vec<Point2> {
+        let here = self.pose().position();
+        let points: Vec<Point2> = last.points().collect();
+        let mut from = nearest_index(&points, here);
+        if points
+            .get(from)
+            .is_some_and(|p| p.dist(here) <= SAME_TARGET)
+        {
+            from += 1;
+        }
+        let mut ahead = Vec::with_capacity(points.len() - from + 1);
+        ahead.push(here);
+        ahead.extend_from_slice(&points[from..]);
+        ahead
     }
 
     /// A quick path when the last snapshot makes the current path unsafe: the robot's path
@@ -125,10 +201,7 @@ impl Replanner {
             .map(|m| m.disc.inflated(clearance))
             .collect();
         let here = self.pose().position();
-        let points: Vec<Point2> = last.points().collect();
-        let from = nearest_index(&points, here);
-        let mut ahead = vec![here];
-        ahead.extend_from_slice(&points[from..]);
+        let ahead = self.path_ahead(last);
         let start_gap = min_clearance(&[here], &inflated).min(0.0);
         if min_clearance(&ahead, &inflated) >= start_gap - 1e-6 {
             return None;
@@ -179,6 +252,7 @@ impl Replanner {
             start,
             target,
             provenance: self.provenance(),
+            held: false,
         }
     }
 
@@ -186,16 +260,37 @@ impl Replanner {
     /// bit to a standoff point), timed on the cycle's `clock`.
     fn segment_attempt(&mut self, intent: Intent, to: Point2, clock: Clock) -> Attempt {
         let start = self.pose().position();
+        let waypoints = segment_points(start, to, EVASION_POINTS);
+        let mut plan = self.polyline_plan(waypoints, Some(start.dist(to)), clock);
+        plan.shortfall = (!plan.eval.collision_free).then_some(Shortfall::Segment);
+        Attempt {
+            result: Ok(plan),
+            intent,
+            phase: PATH_PHASE_FINAL,
+            start,
+            target: to,
+            provenance: self.provenance(),
+            held: false,
+        }
+    }
+
+    /// A plan that is the polyline `waypoints` (no optimizer ran), judged against the last
+    /// snapshot inflated by the clearance, timed on `clock`.
+    fn polyline_plan(
+        &self,
+        waypoints: Vec<Point2>,
+        exact_length: Option<f64>,
+        clock: Clock,
+    ) -> Plan {
         let clearance = self.planner.config().path.clearance;
         let inflated: Vec<Disc> = self
             .real_discs()
             .iter()
             .map(|d| d.inflated(clearance))
             .collect();
-        let waypoints = segment_points(start, to, EVASION_POINTS);
-        let length = start.dist(to);
+        let length = polyline_length(&waypoints);
         let min = min_clearance(&waypoints, &inflated);
-        let plan = Plan {
+        Plan {
             z: Vec::new(),
             eval: PathEval {
                 cost: length,
@@ -206,21 +301,13 @@ impl Replanner {
                 feasible: true,
                 collision_free: min >= 0.0,
             },
-            exact_length: Some(length),
+            exact_length,
             waypoints,
             evals: 0,
             iterations: 0,
             elapsed: clock.elapsed(),
             convergence: Vec::new(),
-            shortfall: (min < 0.0).then_some(Shortfall::Segment),
-        };
-        Attempt {
-            result: Ok(plan),
-            intent,
-            phase: PATH_PHASE_FINAL,
-            start,
-            target: to,
-            provenance: self.provenance(),
+            shortfall: None,
         }
     }
 
@@ -301,12 +388,18 @@ impl Replanner {
                 msg.reason = PATH_REASON_THREATENED;
                 msg.algorithm = ALGORITHM_EXACT;
             }
+            Intent::Goal if attempt.held && msg.status == PATH_OK => {
+                msg.reason = PATH_REASON_HELD;
+            }
             _ => {}
         }
         msg.phase = attempt.phase;
         msg
     }
 }
+
+/// The last path ends this close to a target (m) to be held for it ([`Replanner::held`]).
+const SAME_TARGET: f64 = 1e-6;
 
 /// Index of the point of `points` nearest `p` (0 for no points).
 fn nearest_index(points: &[Point2], p: Point2) -> usize {

@@ -2,13 +2,14 @@
 
 use ipc_types::{
     Disc, MessageErrorKind, NO_SEQ, PATH_EVADE, PATH_OK, PATH_PHASE_EARLY, PATH_PHASE_FINAL,
-    PATH_REASON_GOAL_COVERED, PATH_REASON_GOAL_WALLED_IN, PATH_REASON_START_COVERED,
-    PATH_REASON_THREATENED, PATH_STANDOFF, PATH_UNSAFE, Pose2, PoseWire, ROBOT_REACHED,
+    PATH_REASON_GOAL_COVERED, PATH_REASON_GOAL_WALLED_IN, PATH_REASON_HELD,
+    PATH_REASON_START_COVERED, PATH_REASON_THREATENED, PATH_STANDOFF, PATH_UNSAFE, Pose2, PoseWire,
+    ROBOT_REACHED,
 };
 
 use super::*;
 use crate::path::PathParams;
-use crate::plan::{PlannerConfig, Variant};
+use crate::plan::{PlannerConfig, Shortfall, Variant};
 use crate::replan::publish::STALE_STATUS;
 
 /// An evaluation budget: what these tests check must not depend on the machine's speed.
@@ -579,4 +580,58 @@ fn a_profile_changes_only_its_own_settings() {
     let refined = crate::plan::RefinedOptions::default();
     assert!(!refined.clone().with_profile(Profile::Cautious).detour_check);
     assert!(refined.with_profile(Profile::Lean).detour_check);
+}
+
+#[test]
+fn a_final_plan_out_of_time_keeps_the_current_path_while_that_is_clear() {
+    let mut sut = replanner();
+    sut.accept_snapshot(&snapshot(0), NOW).unwrap();
+    let first = cycle(&mut sut, 0).msg;
+    assert_eq!(first.status, PATH_OK);
+    // The robot five waypoints on; the plan's answer made to cut the disc at (2.5, 0) and to
+    // have run out of time (what a time budget does to a hard world, without the sleep).
+    let here = first.points().nth(5).unwrap();
+    sut.accept_state(&state(1, here.x, here.y, 0, 0), NOW)
+        .unwrap();
+    let cut_short = |sut: &mut Replanner, shortfall| {
+        let mut attempt = sut.plan().expect("planning expected");
+        let plan = attempt.result.as_mut().unwrap();
+        plan.waypoints = vec![here, Point2::new(2.5, 0.0), Point2::new(6.0, 6.0)];
+        plan.shortfall = Some(shortfall);
+        assert_eq!(
+            sut.message(&attempt, header(0), Duration::ZERO).status,
+            PATH_UNSAFE
+        );
+        attempt
+    };
+    sut.accept_snapshot(&snapshot(1), NOW).unwrap();
+    // Out of time: the current path from the robot on, as OK, reason HELD.
+    let kept = cut_short(&mut sut, Shortfall::OutOfTime);
+    let kept = sut.settle(kept, Clock::start());
+    assert!(kept.held());
+    let msg = sut.finish(&kept, header(1)).msg;
+    assert_eq!(
+        (msg.status, msg.reason, msg.phase),
+        (PATH_OK, PATH_REASON_HELD, PATH_PHASE_FINAL)
+    );
+    let expected: Vec<Point2> = std::iter::once(here)
+        .chain(first.points().skip(6))
+        .collect();
+    assert_eq!(msg.points().collect::<Vec<_>>(), expected);
+    // A plan that found none for another reason is not replaced.
+    let no_fit = cut_short(&mut sut, Shortfall::NoFit);
+    assert!(!sut.settle(no_fit, Clock::start()).held());
+    // A disc dropped on the path ahead: nothing to keep, the answer stays UNSAFE.
+    let ahead = first.points().nth(first.count as usize * 3 / 4).unwrap();
+    let mut discs: Vec<Disc> = snapshot(2).discs().collect();
+    discs.push(Disc::new(ahead.x, ahead.y, 0.3));
+    sut.accept_snapshot(
+        &ObstacleSnapshot::from_slice(header(2), &discs).unwrap(),
+        NOW,
+    )
+    .unwrap();
+    let cut = cut_short(&mut sut, Shortfall::OutOfTime);
+    let answer = sut.settle(cut, Clock::start());
+    assert!(!answer.held());
+    assert_eq!(sut.finish(&answer, header(2)).msg.status, PATH_UNSAFE);
 }
