@@ -386,6 +386,7 @@ pub fn run(cfg: &SoakConfig) -> Result<Report> {
             stale_max_behind: f.stale_max_behind,
             overruns: f.overruns,
             paths_not_ok: f.paths_not_ok,
+            held_paths: f.held_paths,
             paths_not_ok_pct: if f.paths == 0 {
                 0.0
             } else {

@@ -20,7 +20,9 @@
 //! - `p` is *stale* when a snapshot newer than `q` was published before `p`;
 //! - an *early* path (`PATH_PHASE_EARLY`: the planner's quick safe answer to a snapshot that
 //!   cut the current path, a final one follows) counts only in `early_latency_us`,
-//!   `early_paths` and `early_by_status`; everything else above is about final paths.
+//!   `early_paths` and `early_by_status`; everything else above is about final paths;
+//! - a final `OK` path with reason `HELD` (the planner ran out of time and kept the current
+//!   path) counts in `by_status` as OK and in `held_paths`.
 //!
 //! Snapshots published before the planner's first path (start-up) are not counted; those
 //! still unplanned at the end are reported as `pending_at_end`, not as missed.
@@ -28,7 +30,7 @@
 use std::collections::VecDeque;
 
 use hdrhistogram::Histogram;
-use ipc_types::{PATH_PHASE_EARLY, path_is_followable};
+use ipc_types::{PATH_OK, PATH_PHASE_EARLY, PATH_REASON_HELD, path_is_followable};
 
 use crate::observer::{PathSeen, SnapshotSeen};
 
@@ -50,6 +52,7 @@ struct PathFacts {
     planning_ns: u64,
     budget_ns: u64,
     status: u32,
+    reason: u32,
     phase: u32,
     goal_seq: u64,
 }
@@ -175,6 +178,9 @@ pub struct Figures {
     /// Final paths a robot must not follow (`UNSAFE`, `NO_PATH`, `STALE`); a `STANDOFF` or
     /// `EVADE` path is a safe, deliberate answer and is counted in `by_status` only.
     pub paths_not_ok: u64,
+    /// Final OK paths that are the current path held (reason `HELD`): the planner ran out
+    /// of time before it found a collision-free one.
+    pub held_paths: u64,
     /// Budget the planner reported (ns, the last path's).
     pub budget_ns: u64,
     pending: VecDeque<(u64, u64)>,
@@ -209,6 +215,7 @@ impl Figures {
             stale_max_behind: 0,
             overruns: 0,
             paths_not_ok: 0,
+            held_paths: 0,
             budget_ns: 0,
             pending: VecDeque::new(),
             queue: Vec::new(),
@@ -232,6 +239,7 @@ impl Figures {
                 planning_ns: p.msg.planning_ns,
                 budget_ns: p.msg.budget_ns,
                 status: p.msg.status,
+                reason: p.msg.reason,
                 phase: p.msg.phase,
                 goal_seq: p.msg.goal_seq,
             })
@@ -312,6 +320,9 @@ impl Figures {
         count_status(&mut self.by_status, p.status);
         if !path_is_followable(p.status) {
             self.paths_not_ok += 1;
+        }
+        if p.status == PATH_OK && p.reason == PATH_REASON_HELD {
+            self.held_paths += 1;
         }
         if let Some((newest, _)) = self.newest_snapshot
             && newest > q

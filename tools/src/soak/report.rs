@@ -147,6 +147,9 @@ pub struct Counts {
     pub paths_not_ok: u64,
     /// `paths_not_ok` / `paths`, %.
     pub paths_not_ok_pct: f64,
+    /// Final OK paths that are the current path held (reason `HELD`, counted as OK): the
+    /// planner ran out of time before it found a collision-free one.
+    pub held_paths: u64,
     /// Final paths per status name (OK, UNSAFE, NO_PATH, STALE, STANDOFF, EVADE).
     pub paths_by_status: Vec<(String, u64)>,
     /// Early paths (a quick safe answer to a snapshot that cut the current path).
@@ -550,10 +553,11 @@ pub fn table(r: &Report) -> String {
     };
     let _ = writeln!(
         s,
-        "final paths {} ({}) | not OK {:.2} % | early paths {} ({})",
+        "final paths {} ({}) | not OK {:.2} % | held {} | early paths {} ({})",
         c.paths,
         names(&c.paths_by_status),
         c.paths_not_ok_pct,
+        c.held_paths,
         c.early_paths,
         names(&c.early_by_status),
     );

@@ -299,6 +299,13 @@ impl Daemon<'_> {
         let header = self.paths.next_header();
         let cycle = self.replanner.finish(attempt, header);
         let shortfall = attempt.result.as_ref().ok().and_then(|p| p.shortfall);
+        if attempt.held() {
+            info!(
+                obstacles_seq = cycle.msg.obstacles_seq,
+                "planning ran out of time before a collision-free path: the current path, \
+                 still clear, is published again (reason held)"
+            );
+        }
         self.log_cycle(&cycle, shortfall);
         self.send(&cycle.msg);
     }

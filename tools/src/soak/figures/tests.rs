@@ -1,5 +1,6 @@
 use ipc_types::{
-    Header, PATH_EVADE, PATH_OK, PATH_PHASE_EARLY, PATH_STANDOFF, PATH_UNSAFE, PlannedPath,
+    Header, PATH_EVADE, PATH_OK, PATH_PHASE_EARLY, PATH_REASON_HELD, PATH_STANDOFF, PATH_UNSAFE,
+    PlannedPath,
 };
 
 use super::*;
@@ -178,4 +179,16 @@ fn standoff_and_evade_paths_are_counted_by_status_but_are_not_not_ok() {
     f.process_until(u64::MAX);
     assert_eq!(f.paths_not_ok, 1);
     assert_eq!(f.by_status, [0, 1, 0, 0, 1, 1]);
+}
+
+#[test]
+fn a_held_path_is_ok_and_counted_apart() {
+    let mut f = Figures::new(0, 1000 * MS);
+    let mut held = path(1, 0, 51, 51);
+    held.msg.reason = PATH_REASON_HELD;
+    let fresh = path(2, 200, 250, 50);
+    f.ingest(&[snap(1, 0), snap(2, 200)], &[held, fresh]);
+    f.process_until(u64::MAX);
+    assert_eq!((f.held_paths, f.paths_not_ok), (1, 0));
+    assert_eq!(f.by_status[PATH_OK as usize], 2);
 }

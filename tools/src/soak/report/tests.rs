@@ -67,6 +67,7 @@ fn report(latency_ms: &[u64], overruns: u64, growth: i64, shm_growth: i64) -> Re
             stale_max_behind: 0,
             overruns,
             paths_not_ok: 0,
+            held_paths: 0,
             paths_not_ok_pct: 0.0,
             paths_by_status: by_status_names(&[300, 0, 0, 0, 6, 4]),
             early_paths: 5,
