@@ -43,7 +43,7 @@ use ipc_types::{
     Profile, RobotState, SeqEvent, SeqTracker, path_is_followable,
 };
 
-pub use attempt::{Attempt, Intent};
+pub use attempt::{Attempt, Intent, NotHeld};
 pub use facts::{OVERRUN_SLACK, PlanTimes, Rejected, Rejects, Stream, Summary};
 pub use guard::DeadlineGuard;
 pub use motion::MotionMargin;

@@ -58,6 +58,38 @@ pub struct Attempt {
     provenance: Provenance,
     /// The current path kept ([`Replanner::held`]).
     held: bool,
+    /// Why the current path was not kept in place of this plan, which ran out of time.
+    not_held: Option<NotHeld>,
+}
+
+/// Why the current path was not kept in place of a final plan that ran out of time
+/// ([`Replanner::held`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NotHeld {
+    /// The plan was for a standoff point, not the goal.
+    NotGoal,
+    /// No followable path to this goal was published before.
+    NoCurrentPath,
+    /// The current path leads elsewhere (an evasion or a standoff point).
+    OtherTarget,
+    /// The current path, from the robot on, no longer passes the publish rules: the
+    /// `PATH_*` status it would get.
+    NotClear {
+        /// The status it would get.
+        status: u32,
+    },
+}
+
+impl NotHeld {
+    /// One line for the daemon's log.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            NotHeld::NotGoal => "the plan was for a standoff point",
+            NotHeld::NoCurrentPath => "no followable path to this goal was published before",
+            NotHeld::OtherTarget => "the current path leads to an evasion or standoff point",
+            NotHeld::NotClear { .. } => "the current path no longer passes the publish rules",
+        }
+    }
 }
 
 impl Attempt {
@@ -80,6 +112,12 @@ impl Attempt {
     /// (`PATH_REASON_HELD`).
     pub fn held(&self) -> bool {
         self.held
+    }
+
+    /// Why the current path was not kept in place of this plan, which ran out of time
+    /// (`None` for any other plan, or a held one).
+    pub fn not_held(&self) -> Option<NotHeld> {
+        self.not_held
     }
 }
 
@@ -122,7 +160,20 @@ impl Replanner {
         if let Some(to) = self.evasion_target() {
             return self.segment_attempt(Intent::Evade { to }, to, clock);
         }
-        self.held(&attempt, clock).unwrap_or(attempt)
+        let out_of_time = attempt
+            .result
+            .as_ref()
+            .is_ok_and(|p| p.shortfall == Some(Shortfall::OutOfTime));
+        if !out_of_time {
+            return attempt;
+        }
+        match self.held(&attempt, clock) {
+            Ok(held) => held,
+            Err(why) => Attempt {
+                not_held: Some(why),
+                ..attempt
+            },
+        }
     }
 
     /// The current path from where the robot is, kept in place of `attempt`, a final plan
@@ -132,16 +183,24 @@ impl Replanner {
     /// passes the publish rules on this snapshot as `PATH_OK`. Its message says
     /// `PATH_REASON_HELD`. A robot that stopped on the UNSAFE answer would stand where an
     /// obstacle may come; the held path is as safe by the rules as a new plan.
-    fn held(&self, attempt: &Attempt, clock: Clock) -> Option<Attempt> {
-        let plan = attempt.result.as_ref().ok()?;
-        let last = self.last_path.as_ref()?;
-        if plan.shortfall != Some(Shortfall::OutOfTime)
-            || attempt.intent != Intent::Goal
-            || !path_is_followable(last.status)
-            || last.goal_seq != self.goal.seq
-            || last.points().last()?.dist(attempt.target) > SAME_TARGET
+    fn held(&self, attempt: &Attempt, clock: Clock) -> Result<Attempt, NotHeld> {
+        let Ok(plan) = attempt.result.as_ref() else {
+            return Err(NotHeld::NoCurrentPath);
+        };
+        if attempt.intent != Intent::Goal {
+            return Err(NotHeld::NotGoal);
+        }
+        let last = self
+            .last_path
+            .as_ref()
+            .filter(|l| path_is_followable(l.status) && l.goal_seq == self.goal.seq)
+            .ok_or(NotHeld::NoCurrentPath)?;
+        if last
+            .points()
+            .last()
+            .is_none_or(|end| end.dist(attempt.target) > SAME_TARGET)
         {
-            return None;
+            return Err(NotHeld::OtherTarget);
         }
         let start = self.pose().position();
         let waypoints = self.path_ahead(last);
@@ -158,9 +217,14 @@ impl Replanner {
             target: attempt.target,
             provenance: self.provenance(),
             held: true,
+            not_held: None,
         };
         let msg = self.message(&held, Header::default(), Duration::ZERO);
-        (msg.reason == PATH_REASON_HELD).then_some(held)
+        if msg.reason == PATH_REASON_HELD {
+            Ok(held)
+        } else {
+            Err(NotHeld::NotClear { status: msg.status })
+        }
     }
 
     /// The robot's position, then `last`'s points from the one nearest the robot on (past
@@ -253,6 +317,7 @@ impl Replanner {
             target,
             provenance: self.provenance(),
             held: false,
+            not_held: None,
         }
     }
 
@@ -271,6 +336,7 @@ impl Replanner {
             target: to,
             provenance: self.provenance(),
             held: false,
+            not_held: None,
         }
     }
 

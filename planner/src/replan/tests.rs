@@ -618,9 +618,11 @@ fn a_final_plan_out_of_time_keeps_the_current_path_while_that_is_clear() {
         .chain(first.points().skip(6))
         .collect();
     assert_eq!(msg.points().collect::<Vec<_>>(), expected);
-    // A plan that found none for another reason is not replaced.
+    // A plan that found none for another reason is not replaced (nor explained).
     let no_fit = cut_short(&mut sut, Shortfall::NoFit);
-    assert!(!sut.settle(no_fit, Clock::start()).held());
+    let no_fit = sut.settle(no_fit, Clock::start());
+    assert!(!no_fit.held());
+    assert_eq!(no_fit.not_held(), None);
     // A disc dropped on the path ahead: nothing to keep, the answer stays UNSAFE.
     let ahead = first.points().nth(first.count as usize * 3 / 4).unwrap();
     let mut discs: Vec<Disc> = snapshot(2).discs().collect();
@@ -633,5 +635,17 @@ fn a_final_plan_out_of_time_keeps_the_current_path_while_that_is_clear() {
     let cut = cut_short(&mut sut, Shortfall::OutOfTime);
     let answer = sut.settle(cut, Clock::start());
     assert!(!answer.held());
+    assert_eq!(
+        answer.not_held(),
+        Some(NotHeld::NotClear {
+            status: PATH_UNSAFE
+        })
+    );
     assert_eq!(sut.finish(&answer, header(2)).msg.status, PATH_UNSAFE);
+    // After that UNSAFE path there is no current path to keep.
+    let again = cut_short(&mut sut, Shortfall::OutOfTime);
+    assert_eq!(
+        sut.settle(again, Clock::start()).not_held(),
+        Some(NotHeld::NoCurrentPath)
+    );
 }

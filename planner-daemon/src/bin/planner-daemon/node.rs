@@ -306,6 +306,14 @@ impl Daemon<'_> {
                  still clear, is published again (reason held)"
             );
         }
+        if let Some(why) = attempt.not_held() {
+            info!(
+                obstacles_seq = cycle.msg.obstacles_seq,
+                why = why.describe(),
+                "planning ran out of time before a collision-free path, and the current path \
+                 was not kept"
+            );
+        }
         self.log_cycle(&cycle, shortfall);
         self.send(&cycle.msg);
     }
