@@ -53,7 +53,7 @@ use crate::optim::{Budget, Clock};
 use crate::plan::Planner;
 use target::Agility;
 
-/// Two goal positions closer than this (m) are the same goal.
+/// Two points closer than this (m) are the same (two goals the same goal, a path's end the goal).
 const SAME_GOAL: f64 = 1e-9;
 
 /// How the replanner reacts to moving obstacles; the daemon's flags and the study set it.

@@ -14,7 +14,7 @@ use ipc_types::{
 
 use super::publish::{self, Provenance, Timing};
 use super::target::segment_points;
-use super::{Replanner, Skip};
+use super::{Replanner, SAME_GOAL, Skip};
 use crate::optim::{Allowance, Budget, Clock};
 use crate::path::{PathEval, min_clearance, polyline_length, travel_duration};
 use crate::plan::{Plan, PlanError, Shortfall, World};
@@ -56,10 +56,20 @@ pub struct Attempt {
     start: Point2,
     target: Point2,
     provenance: Provenance,
-    /// The current path kept ([`Replanner::held`]).
-    held: bool,
-    /// Why the current path was not kept in place of this plan, which ran out of time.
-    not_held: Option<NotHeld>,
+    /// Whether this is the current path kept in place of a plan that ran out of time, or
+    /// why it was not ([`Replanner::held`]).
+    hold: Hold,
+}
+
+/// What the hold of [`Replanner::held`] made of an attempt.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Hold {
+    /// Not a final plan that ran out of time (or an attempt not made by the planner).
+    NotTried,
+    /// The current path, kept.
+    Kept,
+    /// A final plan that ran out of time, and why the current path was not kept for it.
+    Refused(NotHeld),
 }
 
 /// Why the current path was not kept in place of a final plan that ran out of time
@@ -111,13 +121,16 @@ impl Attempt {
     /// True when this is the current path kept because the planning call ran out of time
     /// (`PATH_REASON_HELD`).
     pub fn held(&self) -> bool {
-        self.held
+        self.hold == Hold::Kept
     }
 
     /// Why the current path was not kept in place of this plan, which ran out of time
     /// (`None` for any other plan, or a held one).
     pub fn not_held(&self) -> Option<NotHeld> {
-        self.not_held
+        match self.hold {
+            Hold::Refused(why) => Some(why),
+            Hold::NotTried | Hold::Kept => None,
+        }
     }
 }
 
@@ -160,34 +173,33 @@ impl Replanner {
         if let Some(to) = self.evasion_target() {
             return self.segment_attempt(Intent::Evade { to }, to, clock);
         }
-        let out_of_time = attempt
-            .result
-            .as_ref()
-            .is_ok_and(|p| p.shortfall == Some(Shortfall::OutOfTime));
-        if !out_of_time {
-            return attempt;
-        }
-        match self.held(&attempt, clock) {
-            Ok(held) => held,
-            Err(why) => Attempt {
-                not_held: Some(why),
-                ..attempt
-            },
-        }
+        let held = match &attempt.result {
+            Ok(plan) if plan.shortfall == Some(Shortfall::OutOfTime) => {
+                self.held(plan, attempt.intent, attempt.target, clock)
+            }
+            _ => return attempt,
+        };
+        held.unwrap_or_else(|why| Attempt {
+            hold: Hold::Refused(why),
+            ..attempt
+        })
     }
 
-    /// The current path from where the robot is, kept in place of `attempt`, a final plan
-    /// that ran out of time ([`Shortfall::OutOfTime`]) before it found a collision-free
+    /// The current path from where the robot is, kept in place of `plan` (for `intent`,
+    /// ending at `target`), a final plan that ran out of time ([`Shortfall::OutOfTime`]) before it found a collision-free
     /// path to the goal: when the last path published was followable, led to the goal (the
     /// same goal message), and from the robot on (the robot, then the path from its nearest point)
     /// passes the publish rules on this snapshot as `PATH_OK`. Its message says
     /// `PATH_REASON_HELD`. A robot that stopped on the UNSAFE answer would stand where an
     /// obstacle may come; the held path is as safe by the rules as a new plan.
-    fn held(&self, attempt: &Attempt, clock: Clock) -> Result<Attempt, NotHeld> {
-        let Ok(plan) = attempt.result.as_ref() else {
-            return Err(NotHeld::NoCurrentPath);
-        };
-        if attempt.intent != Intent::Goal {
+    fn held(
+        &self,
+        plan: &Plan,
+        intent: Intent,
+        target: Point2,
+        clock: Clock,
+    ) -> Result<Attempt, NotHeld> {
+        if intent != Intent::Goal {
             return Err(NotHeld::NotGoal);
         }
         let last = self
@@ -198,7 +210,7 @@ impl Replanner {
         if last
             .points()
             .last()
-            .is_none_or(|end| end.dist(attempt.target) > SAME_TARGET)
+            .is_none_or(|end| end.dist(target) > SAME_GOAL)
         {
             return Err(NotHeld::OtherTarget);
         }
@@ -211,13 +223,12 @@ impl Replanner {
         };
         let held = Attempt {
             result: Ok(plan),
-            intent: attempt.intent,
+            intent,
             phase: PATH_PHASE_FINAL,
             start,
-            target: attempt.target,
+            target,
             provenance: self.provenance(),
-            held: true,
-            not_held: None,
+            hold: Hold::Kept,
         };
         let msg = self.message(&held, Header::default(), Duration::ZERO);
         if msg.reason == PATH_REASON_HELD {
@@ -233,10 +244,7 @@ impl Replanner {
         let here = self.pose().position();
         let points: Vec<Point2> = last.points().collect();
         let mut from = nearest_index(&points, here);
-        if points
-            .get(from)
-            .is_some_and(|p| p.dist(here) <= SAME_TARGET)
-        {
+        if points.get(from).is_some_and(|p| p.dist(here) <= SAME_GOAL) {
             from += 1;
         }
         let mut ahead = Vec::with_capacity(points.len() - from + 1);
@@ -316,8 +324,7 @@ impl Replanner {
             start,
             target,
             provenance: self.provenance(),
-            held: false,
-            not_held: None,
+            hold: Hold::NotTried,
         }
     }
 
@@ -335,8 +342,7 @@ impl Replanner {
             start,
             target: to,
             provenance: self.provenance(),
-            held: false,
-            not_held: None,
+            hold: Hold::NotTried,
         }
     }
 
@@ -454,7 +460,7 @@ impl Replanner {
                 msg.reason = PATH_REASON_THREATENED;
                 msg.algorithm = ALGORITHM_EXACT;
             }
-            Intent::Goal if attempt.held && msg.status == PATH_OK => {
+            Intent::Goal if attempt.held() && msg.status == PATH_OK => {
                 msg.reason = PATH_REASON_HELD;
             }
             _ => {}
@@ -463,9 +469,6 @@ impl Replanner {
         msg
     }
 }
-
-/// The last path ends this close to a target (m) to be held for it ([`Replanner::held`]).
-const SAME_TARGET: f64 = 1e-6;
 
 /// Index of the point of `points` nearest `p` (0 for no points).
 fn nearest_index(points: &[Point2], p: Point2) -> usize {
