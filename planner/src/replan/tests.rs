@@ -47,6 +47,13 @@ fn snapshot(seq: u64) -> ObstacleSnapshot {
     ObstacleSnapshot::from_slice(header(seq), &discs).unwrap()
 }
 
+/// [`snapshot`] `seq` with a disc of 0.3 m dropped at `p`.
+fn with_disc_at(seq: u64, p: Point2) -> ObstacleSnapshot {
+    let mut discs: Vec<Disc> = snapshot(seq).discs().collect();
+    discs.push(Disc::new(p.x, p.y, 0.3));
+    ObstacleSnapshot::from_slice(header(seq), &discs).unwrap()
+}
+
 fn header(seq: u64) -> Header {
     Header {
         seq,
@@ -366,13 +373,7 @@ fn a_snapshot_that_cuts_the_current_path_gets_an_early_path_first() {
     cycle(&mut sut, 1);
     // A disc dropped on the middle of the current path.
     let mid = first.points().nth(first.count as usize / 2).unwrap();
-    let mut discs: Vec<Disc> = snapshot(2).discs().collect();
-    discs.push(Disc::new(mid.x, mid.y, 0.3));
-    sut.accept_snapshot(
-        &ObstacleSnapshot::from_slice(header(2), &discs).unwrap(),
-        NOW,
-    )
-    .unwrap();
+    sut.accept_snapshot(&with_disc_at(2, mid), NOW).unwrap();
     let early = sut.plan_early().expect("the path is cut");
     let e = sut.finish(&early, header(2)).msg;
     assert_eq!(
@@ -625,13 +626,7 @@ fn a_final_plan_out_of_time_keeps_the_current_path_while_that_is_clear() {
     assert_eq!(no_fit.not_held(), None);
     // A disc dropped on the path ahead: nothing to keep, the answer stays UNSAFE.
     let ahead = first.points().nth(first.count as usize * 3 / 4).unwrap();
-    let mut discs: Vec<Disc> = snapshot(2).discs().collect();
-    discs.push(Disc::new(ahead.x, ahead.y, 0.3));
-    sut.accept_snapshot(
-        &ObstacleSnapshot::from_slice(header(2), &discs).unwrap(),
-        NOW,
-    )
-    .unwrap();
+    sut.accept_snapshot(&with_disc_at(2, ahead), NOW).unwrap();
     let cut = cut_short(&mut sut, Shortfall::OutOfTime);
     let answer = sut.settle(cut, Clock::start());
     assert!(!answer.held());
